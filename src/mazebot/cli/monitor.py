@@ -1,0 +1,9 @@
+"""`mazebot monitor` (stub; its owner fills it in)."""
+
+from __future__ import annotations
+
+import typer
+
+
+def register(app: typer.Typer) -> None:
+    """Add the `monitor` command(s) to the top-level app."""

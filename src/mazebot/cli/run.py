@@ -1,0 +1,196 @@
+"""`mazebot run`: one contest run in the simulator, with every output written to a directory.
+
+With no options: a random contest maze from a fresh seed, the best strategy available, the
+contest's 480 s, output to ./runs/<date-time>-<seed>/. Ctrl-C ends the run early and still
+writes everything up to that moment.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import secrets
+from pathlib import Path
+from typing import Annotated, Any
+
+import numpy as np
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+from mazebot.config import MazebotConfig, load_config
+from mazebot.errors import ConfigError
+from mazebot.explore.base import best_strategy, strategy_names
+from mazebot.mapping.base import mapper_names
+from mazebot.runner import Episode, RunSpec, run_episode
+from mazebot.world.model import World
+
+console = Console()
+DEFAULT_MAPPER = "odom"
+
+
+def default_mapper() -> str:
+    return "slam" if "slam" in mapper_names() else DEFAULT_MAPPER
+
+
+def resolve_world(world_path: Path | None, seed: int) -> World:
+    """The world to run: a file (its start, or a seeded random start) or a seeded random maze."""
+    from mazebot.world.io import load_world
+    from mazebot.world.random_maze import random_world
+
+    if world_path is None:
+        return random_world(seed)
+    world = load_world(world_path)
+    if world.start is None:
+        world = world.with_start(random_start(world, np.random.default_rng(seed)))
+    return world
+
+
+def random_start(world: World, rng: np.random.Generator):
+    """A collision-free start pose (robot disc + margin) with a random heading."""
+    from mazebot.errors import WorldError
+    from mazebot.world.cspace import clearance_raster
+    from mazebot.world.random_maze import _pick_start
+
+    pose = _pick_start(rng, clearance_raster(world))
+    if pose is None:
+        raise WorldError(f"{world.name}: no free place for the robot; add 'start:' to the world")
+    return pose
+
+
+def build_spec(
+    world: Path | None,
+    seed: int | None,
+    strategy: str | None,
+    mapper: str | None,
+    time_s: float | None,
+    config_path: Path | None,
+) -> RunSpec:
+    config: MazebotConfig = load_config(config_path)
+    seed = secrets.randbelow(2**31) if seed is None else seed
+    strategy = strategy or best_strategy()
+    if strategy not in strategy_names():
+        from mazebot.explore.base import make_strategy
+
+        make_strategy(strategy)  # raises the one-line error
+    mapper = mapper or default_mapper()
+    if mapper not in mapper_names():
+        from mazebot.errors import did_you_mean
+
+        raise ConfigError(
+            f"--mapper: unknown mapper '{mapper}'{did_you_mean(mapper, mapper_names())}; "
+            f"choose one of {', '.join(mapper_names())}"
+        )
+    if time_s is not None and time_s <= 0:
+        raise ConfigError(f"--time: must be positive seconds of robot time, got {time_s}")
+    return RunSpec(resolve_world(world, seed), config, strategy, mapper, seed, time_s)
+
+
+def default_out(seed: int) -> Path:
+    stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
+    return Path("runs") / f"{stamp}-{seed}"
+
+
+def execute(
+    spec: RunSpec,
+    out: Path,
+    sinks: list[Any],
+    realtime: bool,
+    speed: float,
+    quiet: bool = False,
+) -> Path:
+    from mazebot.record.run_output import write_run
+
+    with Progress(
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        TextColumn("{task.completed:>5.1f}/{task.total:.0f} s robot time"),
+        TextColumn("coverage {task.fields[coverage]:.1%}"),
+        TimeElapsedColumn(),
+        console=console,
+        disable=quiet,
+        transient=False,
+    ) as progress:
+        task = progress.add_task(
+            f"{spec.strategy}/{spec.mapper}", total=spec.duration_s, coverage=0.0
+        )
+
+        def on_tick(ep: Episode) -> None:
+            if ep.sim._tick % 10 == 0:
+                progress.update(task, completed=ep.t_s, coverage=ep.coverage)
+
+        result = run_episode(spec, sinks=sinks, realtime=realtime, speed=speed, on_tick=on_tick)
+        progress.update(task, completed=result.robot_time_s, coverage=result.measures["coverage"])
+    for sink in sinks:
+        sink.close()
+    write_run(result, out)
+    m = result.measures
+    if not quiet:
+        console.print(
+            f"{result.end_reason}: coverage {m['coverage']:.3f}, wall recall {m['wall_recall']:.3f}, "
+            f"precision {m['wall_precision']:.3f}, collisions {m['collisions']}, "
+            f"violations {m['violations']}, ATE {m['ate_m']:.3f} m, "
+            f"{result.wall_time_s:.1f} s wall"
+        )
+        console.print(f"wrote {out}/ (map.pgm, map.yaml, run.json, trajectory.csv, summary.png)")
+    return out
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("run")
+    def run_cmd(
+        world: Annotated[
+            Path | None, typer.Option(help="world file (.yaml or Gazebo .world)")
+        ] = None,
+        seed: Annotated[int | None, typer.Option(help="seed: random maze, start and noise")] = None,
+        strategy: Annotated[str | None, typer.Option(help="grid | wall | wander | ...")] = None,
+        mapper: Annotated[str | None, typer.Option(help="slam | odom | truth")] = None,
+        time: Annotated[float | None, typer.Option("--time", help="robot seconds (480)")] = None,
+        out: Annotated[Path | None, typer.Option(help="output directory")] = None,
+        realtime: Annotated[bool, typer.Option(help="pace the run at real time")] = False,
+        config: Annotated[Path | None, typer.Option(help="YAML config file")] = None,
+        live: Annotated[bool, typer.Option(help="serve the live dashboard")] = False,
+        host: Annotated[str, typer.Option(help="dashboard bind address")] = "127.0.0.1",
+        port: Annotated[int, typer.Option(help="dashboard port")] = 8765,
+        speed: Annotated[str, typer.Option(help="pace factor with --live: 1, 4, ... or max")] = "1",
+        quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
+    ) -> None:
+        """Explore a maze in the simulator and write the map and the measures."""
+        spec = build_spec(world, seed, strategy, mapper, time, config)
+        out_dir = out or default_out(spec.seed)
+        sinks: list[Any] = []
+        pace = 1.0 if realtime else 0.0
+        if live:
+            pace = parse_speed(speed)
+        sinks.extend(make_sinks(out_dir, live, host, port))
+        console.print(f"seed {spec.seed}, world {spec.world.name}, output {out_dir}")
+        execute(spec, out_dir, sinks, realtime=pace > 0, speed=pace or 1.0, quiet=quiet)
+
+
+def parse_speed(text: str) -> float:
+    if text == "max":
+        return 0.0
+    try:
+        v = float(text)
+    except ValueError:
+        v = -1.0
+    if v <= 0:
+        raise ConfigError(f"--speed: expected a positive factor or 'max', got '{text}'")
+    return v
+
+
+def make_sinks(out_dir: Path, live: bool, host: str, port: int) -> list[Any]:
+    """The telemetry recorder (always) and the live dashboard (with --live)."""
+    sinks: list[Any] = []
+    try:
+        from mazebot.record.telemetry import TelemetryRecorder
+    except ImportError:
+        TelemetryRecorder = None
+    if TelemetryRecorder is not None:
+        sinks.append(TelemetryRecorder(out_dir))
+    if live:
+        from mazebot.monitor import start_live
+
+        server = start_live(host, port)
+        console.print(f"dashboard: http://{host}:{port}")
+        sinks.append(server)
+    return sinks

@@ -1,0 +1,61 @@
+"""The map measures of DESIGN.md, computed against a `GroundTruth`.
+
+- coverage: share of explorable truth cells whose map cell is free.
+- wall recall: share of true surface cells with a map-occupied cell centre within 0.10 m.
+- wall precision: share of map-occupied cells whose centre is within 0.10 m of (or inside) a
+  true obstacle; 1.0 for a map with no occupied cell (nothing claimed, nothing wrong).
+- false free: map-free cells lying deeper than 0.10 m inside an obstacle (count and share of
+  the map's free cells).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from mazebot.eval.truth import NEAR_M, GroundTruth
+from mazebot.mapping.grid import FREE, OCCUPIED, OccupancyGrid
+
+
+@dataclass(frozen=True, slots=True)
+class MapMeasures:
+    coverage: float
+    wall_recall: float
+    wall_precision: float
+    false_free: float
+    false_free_cells: int
+
+    def as_dict(self) -> dict[str, float]:
+        return asdict(self)
+
+
+def coverage(truth: GroundTruth, grid: OccupancyGrid) -> float:
+    link = truth.link(grid)
+    flat = grid.data.ravel()
+    idx = link.explorable_flat
+    if idx.size == 0:
+        return 0.0
+    vals = np.where(idx >= 0, flat[np.maximum(idx, 0)], -1)
+    return float(np.mean(vals == FREE))
+
+
+def map_measures(truth: GroundTruth, grid: OccupancyGrid) -> MapMeasures:
+    link = truth.link(grid)
+    flat = grid.data.ravel()
+    occ = flat == OCCUPIED
+    free = flat == FREE
+    n_occ = int(occ.sum())
+    precision = float(np.mean(link.sd_map[occ] <= NEAR_M)) if n_occ else 1.0
+    nb = link.surface_nbrs
+    hit = np.where(nb >= 0, occ[np.maximum(nb, 0)], False).any(axis=1)
+    recall = float(hit.mean()) if hit.size else 1.0
+    ff = int(np.count_nonzero(free & (link.sd_map < -NEAR_M)))
+    n_free = int(free.sum())
+    return MapMeasures(
+        coverage=coverage(truth, grid),
+        wall_recall=recall,
+        wall_precision=precision,
+        false_free=ff / n_free if n_free else 0.0,
+        false_free_cells=ff,
+    )

@@ -1,0 +1,114 @@
+"""Ground truth for the map measures: a raster of the true world and its links to a map.
+
+`GroundTruth(world, start)` rasterises the world at `resolution_m` (0.05 m default) over the
+arena plus a border, with the exact signed distance of every cell centre. Explorable cells are
+the free cells 4-connected to the start cell; surface cells are obstacle cells (walls included)
+4-adjacent to an explorable cell. `link(grid)` precomputes, for one map geometry, which map cell
+each truth cell falls in and the true signed distance of every map cell centre, so that the
+measures themselves are a few array lookups (cheap enough to evaluate every second of a run).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from mazebot.mapping.grid import OccupancyGrid
+from mazebot.msgs import Pose2D
+from mazebot.world.model import World, distance_to_obstacles
+
+NEAR_M = 0.10  # the 0.10 m of DESIGN.md's wall recall, precision and false-free
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class MapLink:
+    """Precomputed lookups between one map geometry and the ground truth."""
+
+    key: tuple
+    explorable_flat: np.ndarray  # map flat index of each explorable truth cell (−1: off-map)
+    sd_map: np.ndarray  # true signed distance at each map cell centre, flat
+    surface_nbrs: np.ndarray  # (n_surface, K) map flat indices within NEAR_M (−1 padding)
+
+
+class GroundTruth:
+    def __init__(self, world: World, start: Pose2D, resolution_m: float = 0.05) -> None:
+        self.world, self.start, self.res = world, start, resolution_m
+        border = 2
+        nx = int(math.ceil(world.width_m / resolution_m)) + 2 * border
+        ny = int(math.ceil(world.height_m / resolution_m)) + 2 * border
+        self.origin = -border * resolution_m
+        xs = self.origin + (np.arange(nx) + 0.5) * resolution_m
+        ys = self.origin + (np.arange(ny) + 0.5) * resolution_m
+        self.cx, self.cy = np.meshgrid(xs, ys)
+        self.sd = distance_to_obstacles(world, self.cx, self.cy)
+        free = self.sd > 0.0
+        labels, _ = ndimage.label(free)
+        sr = int((start.y_m - self.origin) // resolution_m)
+        sc = int((start.x_m - self.origin) // resolution_m)
+        lab = labels[sr, sc]
+        self.explorable = (labels == lab) if lab > 0 else np.zeros_like(free)
+        grown = ndimage.binary_dilation(self.explorable)  # 4-connected cross
+        self.surface = grown & ~free
+        self._link: MapLink | None = None
+
+    @property
+    def n_explorable(self) -> int:
+        return int(self.explorable.sum())
+
+    def to_map(self, x_w: np.ndarray, y_w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World-frame points → map frame (the start pose)."""
+        s = self.start
+        c, sn = math.cos(s.yaw_rad), math.sin(s.yaw_rad)
+        dx, dy = x_w - s.x_m, y_w - s.y_m
+        return c * dx + sn * dy, -sn * dx + c * dy
+
+    def to_world(self, x_m: np.ndarray, y_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        s = self.start
+        c, sn = math.cos(s.yaw_rad), math.sin(s.yaw_rad)
+        return s.x_m + c * x_m - sn * y_m, s.y_m + sn * x_m + c * y_m
+
+    def link(self, grid: OccupancyGrid) -> MapLink:
+        key = (grid.resolution_m, grid.origin_x_m, grid.origin_y_m, grid.data.shape)
+        if self._link is not None and self._link.key == key:
+            return self._link
+        h, w = grid.data.shape
+
+        def flat_of(xw: np.ndarray, yw: np.ndarray) -> np.ndarray:
+            mx, my = self.to_map(xw, yw)
+            r, c = grid.world_to_cell(mx, my)
+            inside = (r >= 0) & (r < h) & (c >= 0) & (c < w)
+            return np.where(inside, r * w + c, -1)
+
+        explorable_flat = flat_of(self.cx[self.explorable], self.cy[self.explorable])
+        # true signed distance at map cell centres (only near the arena matters; the rest is
+        # outside the walls, i.e. inside an obstacle)
+        mcx, mcy = grid.cell_centres()
+        wx, wy = self.to_world(mcx.ravel(), mcy.ravel())
+        pad = 1.0
+        near = (
+            (wx > -pad)
+            & (wx < self.world.width_m + pad)
+            & (wy > -pad)
+            & (wy < self.world.height_m + pad)
+        )
+        sd_map = np.full(h * w, -pad, dtype=np.float64)
+        sd_map[near] = distance_to_obstacles(self.world, wx[near], wy[near])
+        # map cells whose centre lies within NEAR_M of each surface cell centre
+        reach = int(math.ceil(NEAR_M / grid.resolution_m)) + 1
+        offs = np.arange(-reach, reach + 1) * grid.resolution_m
+        ox, oy = np.meshgrid(offs, offs)
+        sx, sy = self.cx[self.surface], self.cy[self.surface]
+        mx, my = self.to_map(sx, sy)
+        cand_x = mx[:, None] + ox.ravel()[None, :]
+        cand_y = my[:, None] + oy.ravel()[None, :]
+        r, c = grid.world_to_cell(cand_x, cand_y)
+        ccx = grid.origin_x_m + (c + 0.5) * grid.resolution_m
+        ccy = grid.origin_y_m + (r + 0.5) * grid.resolution_m
+        ok = np.hypot(ccx - mx[:, None], ccy - my[:, None]) <= NEAR_M + 1e-9
+        ok &= (r >= 0) & (r < h) & (c >= 0) & (c < w)
+        nbrs = np.where(ok, r * w + c, -1)
+        self._link = MapLink(key, explorable_flat, sd_map, nbrs)
+        return self._link

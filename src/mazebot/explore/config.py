@@ -1,0 +1,83 @@
+"""Strategy parameters, one typed section per strategy (owned by mazebot.explore).
+
+`GridConfig` defaults are the report's numbers (team 27, §3.1.2.1, §3.2.2 and appendix A);
+docs/strategies.md lists each with its source.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+
+class WanderConfig(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    speed_mps: float = Field(0.2, gt=0, description="cruise speed, m/s")
+    turn_rate_radps: float = Field(0.8, gt=0, description="turning rate when blocked, rad/s")
+    clearance_m: float = Field(0.6, gt=0, description="front range under which it turns, m")
+
+
+class GridConfig(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    grid_size: int = Field(20, ge=3, description="perception grid side, cells (Grid_Size)")
+    cell_m: float = Field(0.5, gt=0, description="perception cell side, m (10 m / 20)")
+    pose_source: Literal["odom", "map"] = Field(
+        "odom", description="odom: the report's odometry; map: the mapper's pose"
+    )
+    min_dist_m: float = Field(0.7, gt=0, description="front blocked under this, m (min_dist)")
+    front_half_angle_deg: float = Field(12.5, gt=0, description="front window ±, deg (25°)")
+    side_inner_deg: float = Field(17.5, ge=0, description="side windows start, deg")
+    side_outer_deg: float = Field(30.0, gt=0, description="side windows end, deg")
+    lin_fast_mps: float = Field(0.2, gt=0, description="default_lin in the open, m/s")
+    lin_mid_mps: float = Field(0.15, gt=0, description="default_lin when all-min < mid, m/s")
+    lin_slow_mps: float = Field(0.1, gt=0, description="default_lin when all-min < slow, m/s")
+    mid_below_m: float = Field(0.8, gt=0, description="all-min distance for the mid speed, m")
+    slow_below_m: float = Field(0.55, gt=0, description="all-min distance for the slow speed, m")
+    bumper_lin_mps: float = Field(0.15, gt=0, description="speed of bumper maneuvers, m/s")
+    turn_radps: float = Field(math.pi / 3, gt=0, description="search rotation (default_ang)")
+    scan_radps: float = Field(math.pi / 6, gt=0, description="360° scan rotation (scan_ang)")
+    avoid_radps: float = Field(math.pi / 12, ge=0, description="wall-avoidance correction")
+    avoid_both_factor: float = Field(
+        1.7, gt=0, description="no correction when both sides < factor × min_dist"
+    )
+    revisit_go: int = Field(3, ge=1, description="go on in a cell visited this often")
+    flip_visits: int = Field(4, ge=2, description="a cell reaching this flips the rotation")
+    max_visits: int = Field(7, ge=2, description="visit counter cap (grey 128+20k ≤ 255)")
+    stuck_s: float = Field(20.0, gt=0, description="in one cell this long → neighbours blocked")
+    first_scan_s: float = Field(150.0, ge=0, description="no 360° scan before, s")
+    scan_every_s: float = Field(150.0, gt=0, description="a scan at least this often, s")
+    scan_spacing_m: float = Field(1.8, gt=0, description="a scan when this far from all, m")
+    center_back_s: float = Field(2.0, gt=0, description="centre bump: back up, s")
+    side_back_s: float = Field(1.5, gt=0, description="side bump: back up, s")
+    side_turn_s: float = Field(0.5, ge=0, description="side bump: backward turn away, s")
+    side_forward_s: float = Field(1.0, ge=0, description="side bump: forward, s")
+
+
+class WallConfig(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    target_m: float = Field(0.5, gt=0, description="centre-to-wall distance kept on the right, m")
+    speed_mps: float = Field(0.2, gt=0, description="cruise speed (the governor slows it), m/s")
+    turn_radps: float = Field(0.8, gt=0, description="turning rate in place, rad/s")
+    k_dist: float = Field(2.0, ge=0, description="yaw rate per metre of distance error")
+    k_bearing: float = Field(1.2, ge=0, description="yaw rate per radian of bearing error")
+    max_radps: float = Field(0.9, gt=0, description="yaw-rate limit while following, rad/s")
+    front_stop_m: float = Field(0.6, gt=0, description="centre-to-obstacle ahead: turn left, m")
+    lost_m: float = Field(1.0, gt=0, description="no wall on the right within this: lost, m")
+    search_radius_m: float = Field(0.6, gt=0, description="arc radius when looking for a wall")
+    progress_m: float = Field(0.3, gt=0, description="progress test: move this far…")
+    progress_window_s: float = Field(15.0, gt=0, description="…within this long, else escape")
+    escape_s: float = Field(3.0, gt=0, description="escape: turn left then go, s")
+    loop_s: float = Field(90.0, gt=0, description="back where it was this long ago: leave wall")
+
+
+class StrategiesConfig(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    wander: WanderConfig = WanderConfig()
+    grid: GridConfig = GridConfig()
+    wall: WallConfig = WallConfig()

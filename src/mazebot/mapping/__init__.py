@@ -1,0 +1,1 @@
+"""Mapping: occupancy grids and the mappers (odom, truth; SLAM lives in mazebot.slam)."""

@@ -1,0 +1,69 @@
+"""Occupancy grids as nav_msgs/OccupancyGrid: int8 cells, −1 unknown, 0 free, 100 occupied.
+
+`data[row, col]`: row 0 is the lowest y; cell (row, col) covers
+[origin_x + col·res, origin_x + (col+1)·res) × [origin_y + row·res, ...). The origin carries no
+rotation (as map_server's origin yaw is normally 0). The map frame is the robot's start pose.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+UNKNOWN = -1
+FREE = 0
+OCCUPIED = 100
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class OccupancyGrid:
+    """A snapshot of a map; `data` is int8 of shape (height, width) and is not mutated."""
+
+    resolution_m: float
+    origin_x_m: float
+    origin_y_m: float
+    data: np.ndarray
+
+    @property
+    def height(self) -> int:
+        return int(self.data.shape[0])
+
+    @property
+    def width(self) -> int:
+        return int(self.data.shape[1])
+
+    def world_to_cell(self, x_m: np.ndarray, y_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(row, col) integer indices of the cells holding the points (may lie outside)."""
+        col = np.floor((np.asarray(x_m) - self.origin_x_m) / self.resolution_m).astype(np.int64)
+        row = np.floor((np.asarray(y_m) - self.origin_y_m) / self.resolution_m).astype(np.int64)
+        return row, col
+
+    def cell_centres(self) -> tuple[np.ndarray, np.ndarray]:
+        """x and y of every cell centre, each of shape (height, width)."""
+        xs = self.origin_x_m + (np.arange(self.width) + 0.5) * self.resolution_m
+        ys = self.origin_y_m + (np.arange(self.height) + 0.5) * self.resolution_m
+        return np.meshgrid(xs, ys)
+
+    def value_at(self, x_m: float, y_m: float) -> int:
+        """The cell value at a point; UNKNOWN outside the grid."""
+        r, c = self.world_to_cell(np.array(x_m), np.array(y_m))
+        r, c = int(r), int(c)
+        if 0 <= r < self.height and 0 <= c < self.width:
+            return int(self.data[r, c])
+        return UNKNOWN
+
+
+def from_log_odds(
+    log_odds: np.ndarray,
+    resolution_m: float,
+    origin_x_m: float,
+    origin_y_m: float,
+    occ_threshold: float = 0.85,
+    free_threshold: float = -0.85,
+) -> OccupancyGrid:
+    """Threshold a log-odds array into an OccupancyGrid (cells never observed stay unknown)."""
+    data = np.full(log_odds.shape, UNKNOWN, dtype=np.int8)
+    data[log_odds > occ_threshold] = OCCUPIED
+    data[log_odds < free_threshold] = FREE
+    return OccupancyGrid(resolution_m, origin_x_m, origin_y_m, data)

@@ -1,0 +1,105 @@
+"""Messages: small frozen dataclasses that mirror the ROS messages field for field.
+
+`LaserScan` mirrors sensor_msgs/LaserScan, `Odometry` the 2D part of nav_msgs/Odometry,
+`BumperEvent` kobuki_msgs/BumperEvent, `Twist` the planar part of geometry_msgs/Twist. Every
+message carries its stamp in robot time (seconds); the core never reads a clock, time arrives
+with the messages. Arrays inside messages are never mutated after construction.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True, slots=True)
+class Pose2D:
+    """A planar pose: position in metres, heading in radians (counter-clockwise from +x)."""
+
+    x_m: float = 0.0
+    y_m: float = 0.0
+    yaw_rad: float = 0.0
+
+    def compose(self, other: Pose2D) -> Pose2D:
+        """self ⊕ other: `other` expressed in self's frame, returned in the parent frame."""
+        c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
+        return Pose2D(
+            self.x_m + c * other.x_m - s * other.y_m,
+            self.y_m + s * other.x_m + c * other.y_m,
+            wrap_angle(self.yaw_rad + other.yaw_rad),
+        )
+
+    def inverse(self) -> Pose2D:
+        """The pose p⁻¹ such that p ⊕ p⁻¹ is the identity."""
+        c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
+        return Pose2D(-c * self.x_m - s * self.y_m, s * self.x_m - c * self.y_m, -self.yaw_rad)
+
+    def relative_to(self, base: Pose2D) -> Pose2D:
+        """base⁻¹ ⊕ self: this pose seen from `base`."""
+        return base.inverse().compose(self)
+
+
+def wrap_angle(a_rad: float) -> float:
+    """Wrap an angle to [-π, π)."""
+    return (a_rad + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@dataclass(frozen=True, slots=True)
+class Twist:
+    """A planar velocity command: forward speed (m/s) and yaw rate (rad/s)."""
+
+    linear_x: float = 0.0
+    angular_z: float = 0.0
+
+
+STOP = Twist(0.0, 0.0)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class LaserScan:
+    """sensor_msgs/LaserScan: beam i points at angle_min + i·angle_increment in the laser frame.
+
+    Ranges outside [range_min, range_max] are NaN (as depthimage_to_laserscan publishes them).
+    """
+
+    stamp_s: float
+    angle_min: float
+    angle_max: float
+    angle_increment: float
+    range_min: float
+    range_max: float
+    ranges: np.ndarray
+    frame_id: str = "laser"
+
+    @property
+    def angles_rad(self) -> np.ndarray:
+        return self.angle_min + self.angle_increment * np.arange(len(self.ranges))
+
+
+@dataclass(frozen=True, slots=True)
+class Odometry:
+    """nav_msgs/Odometry in the plane: pose in the odom frame and twist in the base frame."""
+
+    stamp_s: float
+    pose: Pose2D
+    twist: Twist = field(default_factory=Twist)
+
+
+@dataclass(frozen=True, slots=True)
+class BumperEvent:
+    """kobuki_msgs/BumperEvent."""
+
+    LEFT = 0
+    CENTER = 1
+    RIGHT = 2
+    RELEASED = 0
+    PRESSED = 1
+
+    stamp_s: float
+    bumper: int
+    state: int
+
+
+BUMPER_NAMES = ("left", "center", "right")

@@ -1,0 +1,241 @@
+"""The run loop: simulator → mapper → strategy → safety governor → simulator, one tick at a time.
+
+`Episode` is the pure, steppable loop (robot time only; Gymnasium-like `step()`); `run_episode`
+drives it to the end, feeds every telemetry `Frame` to the sinks, and measures wall time (the
+one place a clock is read, for reporting and optional real-time pacing). A KeyboardInterrupt
+ends the run cleanly: the result up to that tick is returned, flagged `interrupted`.
+
+Seeding: `numpy.random.SeedSequence(seed).spawn(3)` gives the simulator, the mapper and the
+strategy their own generators, so a run is reproducible from its seed.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from mazebot.config import MazebotConfig
+from mazebot.eval.measures import map_measures
+from mazebot.eval.trajectory import ate_rmse, stuck_spans, t_reach
+from mazebot.eval.truth import GroundTruth
+from mazebot.explore.base import Observation, make_strategy
+from mazebot.mapping.base import make_mapper
+from mazebot.mapping.grid import OccupancyGrid
+from mazebot.msgs import BumperEvent, LaserScan, Pose2D, Twist
+from mazebot.safety import Governor
+from mazebot.sim.simulator import SimStep, Simulator
+from mazebot.telemetry import Frame, FrameSink
+from mazebot.world.model import World
+
+TRAJECTORY_COLUMNS = (
+    "t_s",
+    "true_x_m", "true_y_m", "true_yaw_rad",  # world frame
+    "odom_x_m", "odom_y_m", "odom_yaw_rad",  # odom frame (= start pose)
+    "est_x_m", "est_y_m", "est_yaw_rad",  # map frame (= start pose)
+    "cmd_v_mps", "cmd_w_radps", "actual_v_mps", "actual_w_radps",
+)  # fmt: skip
+
+
+@dataclass(frozen=True, slots=True)
+class RunSpec:
+    world: World
+    config: MazebotConfig = field(default_factory=MazebotConfig)
+    strategy: str = "wander"
+    mapper: str = "odom"
+    seed: int = 0
+    time_s: float | None = None  # None: config.contest.time_limit_s
+
+    @property
+    def duration_s(self) -> float:
+        return self.time_s if self.time_s is not None else self.config.contest.time_limit_s
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class RunResult:
+    spec: RunSpec
+    measures: dict[str, Any]
+    series: list[dict[str, float]]
+    trajectory: np.ndarray  # (n, len(TRAJECTORY_COLUMNS))
+    grid: OccupancyGrid
+    robot_time_s: float
+    wall_time_s: float
+    end_reason: str  # "time", "done", "interrupted", "stopped"
+
+
+class Episode:
+    """One run, stepped tick by tick. Pure: no clock, no I/O."""
+
+    def __init__(self, spec: RunSpec) -> None:
+        self.spec = spec
+        cfg = spec.config
+        ss = np.random.SeedSequence(spec.seed)
+        sim_rng, map_rng, strat_rng = (np.random.default_rng(s) for s in ss.spawn(3))
+        self.sim = Simulator(spec.world, cfg, sim_rng)
+        self.mapper = make_mapper(spec.mapper, cfg, map_rng)
+        self.strategy = make_strategy(spec.strategy)
+        self.strategy.reset(cfg, strat_rng)
+        self.governor = Governor(cfg)
+        self.governor.reset()
+        assert spec.world.start is not None
+        self.start = spec.world.start
+        self.truth = GroundTruth(spec.world, self.start)
+        self.rows: list[tuple[float, ...]] = []
+        self.series: list[dict[str, float]] = []
+        self.collisions = 0
+        self.violations = 0
+        self.max_penetration_m = 0.0
+        self.done = False
+        self.coverage = 0.0
+        self._last: SimStep = self.sim.reset()
+        self._scan: LaserScan | None = self._last.scan
+        self._est = self._update_mapper(self._last)
+        self._next_series_s = 0.0
+
+    def _update_mapper(self, st: SimStep) -> Pose2D:
+        truth = st.true_pose.relative_to(self.start) if self.mapper.needs_truth else None
+        return self.mapper.update(st.odom, st.scan, truth)
+
+    @property
+    def t_s(self) -> float:
+        return self._last.t_s
+
+    def step(self) -> Frame:
+        """Decide at the current tick, act for one tick; returns the frame of the decision."""
+        st, cfg = self._last, self.spec.config
+        grid = self.mapper.grid()
+        if st.t_s + 1e-9 >= self._next_series_s:
+            self._record_series(st.t_s, grid)
+            self._next_series_s += 1.0
+        obs = Observation(st.t_s, st.odom, self._scan, st.scan is not None, st.bumpers, self._est)
+        out = self.strategy.step(obs, grid, st.t_s)
+        gov = self.governor.step(obs, grid, out.twist, st.t_s)
+        frame = Frame(
+            t_s=st.t_s,
+            time_limit_s=self.spec.duration_s,
+            pose=self._est,
+            odom_pose=st.odom.pose,
+            cmd=gov.twist,
+            desired=out.twist,
+            velocity=st.odom.twist,
+            scan=self._scan,
+            scan_is_new=st.scan is not None,
+            bumpers=st.bumpers,
+            strategy=self.spec.strategy,
+            status=out.status,
+            strategy_state=out.telemetry,
+            safety_state={"state": gov.state, "reason": gov.reason, **gov.telemetry},
+            grid=grid,
+            map_version=self.mapper.map_version,
+            true_pose_map=st.true_pose.relative_to(self.start),
+            coverage=self.coverage,
+            violation=st.violation,
+            min_obstacle_edge_m=st.min_edge_m,
+        )
+        self.rows.append(self._row(st, gov.twist))
+        if out.status == "done":
+            self.done = True
+            return frame
+        nxt = self.sim.step(gov.twist)
+        self.collisions += sum(1 for e in nxt.bumper_events if e.state == BumperEvent.PRESSED)
+        self.violations += int(nxt.violation)
+        self.max_penetration_m = max(self.max_penetration_m, nxt.penetration_m)
+        if nxt.scan is not None:
+            self._scan = nxt.scan
+        self._est = self._update_mapper(nxt)
+        self._last = nxt
+        _ = cfg
+        return frame
+
+    def _row(self, st: SimStep, cmd: Twist) -> tuple[float, ...]:
+        tp, op, ep = st.true_pose, st.odom.pose, self._est
+        return (
+            st.t_s, tp.x_m, tp.y_m, tp.yaw_rad, op.x_m, op.y_m, op.yaw_rad,
+            ep.x_m, ep.y_m, ep.yaw_rad, cmd.linear_x, cmd.angular_z,
+            st.true_velocity.linear_x, st.true_velocity.angular_z,
+        )  # fmt: skip
+
+    def _record_series(self, t_s: float, grid: OccupancyGrid) -> None:
+        m = map_measures(self.truth, grid)
+        self.coverage = m.coverage
+        self.series.append(
+            {
+                "t_s": round(t_s, 3),
+                **{k: round(float(v), 5) for k, v in m.as_dict().items()},
+                "collisions": self.collisions,
+                "violations": self.violations,
+            }
+        )
+
+    def finish(self, wall_time_s: float, end_reason: str) -> RunResult:
+        grid = self.mapper.grid()
+        self._record_series(self.t_s, grid)
+        traj = np.array(self.rows, dtype=np.float64).reshape(-1, len(TRAJECTORY_COLUMNS))
+        final = map_measures(self.truth, grid)
+        true_map = np.array(
+            [Pose2D(r[1], r[2], r[3]).relative_to(self.start) for r in self.rows[::1]],
+        )
+        true_xy = np.array([[p.x_m, p.y_m] for p in true_map]).reshape(-1, 2)
+        longest, total = stuck_spans(traj[:, 0], traj[:, 1:3]) if len(traj) else (0.0, 0.0)
+        times = [s["t_s"] for s in self.series]
+        measures = {
+            **final.as_dict(),
+            "t95_s": t_reach(times, [s["coverage"] for s in self.series], 0.95),
+            "collisions": self.collisions,
+            "violations": self.violations,
+            "max_penetration_m": self.max_penetration_m,
+            "ate_m": ate_rmse(traj[:, 7:9], true_xy) if len(traj) else 0.0,
+            "longest_stuck_s": longest,
+            "stuck_s": total,
+            "distance_m": float(np.sum(np.hypot(np.diff(traj[:, 1]), np.diff(traj[:, 2]))))
+            if len(traj) > 1
+            else 0.0,
+        }
+        return RunResult(
+            spec=self.spec,
+            measures=measures,
+            series=self.series,
+            trajectory=traj,
+            grid=grid,
+            robot_time_s=self.t_s,
+            wall_time_s=wall_time_s,
+            end_reason=end_reason,
+        )
+
+
+def run_episode(
+    spec: RunSpec,
+    sinks: Sequence[FrameSink] = (),
+    realtime: bool = False,
+    speed: float = 1.0,
+    should_stop: Callable[[], bool] | None = None,
+    on_tick: Callable[[Episode], None] | None = None,
+) -> RunResult:
+    """Run an episode to its end (time limit, strategy done, stop request or Ctrl-C)."""
+    t0 = time.perf_counter()
+    ep = Episode(spec)
+    reason = "time"
+    n_ticks = int(round(spec.duration_s / spec.config.sim.dt_s))
+    try:
+        for _ in range(n_ticks):
+            frame = ep.step()
+            for sink in sinks:
+                sink.on_frame(frame)
+            if on_tick is not None:
+                on_tick(ep)
+            if ep.done:
+                reason = "done"
+                break
+            if should_stop is not None and should_stop():
+                reason = "stopped"
+                break
+            if realtime and speed > 0:
+                lag = ep.t_s / speed - (time.perf_counter() - t0)
+                if lag > 0:
+                    time.sleep(lag)
+    except KeyboardInterrupt:
+        reason = "interrupted"
+    return ep.finish(time.perf_counter() - t0, reason)

@@ -1,0 +1,232 @@
+"""The safety governor: the last word between every strategy and the robot.
+
+Called once per tick with the observation, the map and the strategy's desired twist, it returns
+the twist to send and why. Guarantees, in priority order:
+
+1. ``time_limit`` — at ``contest.time_limit_s`` and after, the robot is stopped.
+2. ``odom_jump`` — odometry that is not finite, or that moved more than ``safety.odom_jump_m``
+   in one tick, stops the robot for ``safety.odom_jump_hold_s`` (then resumes on valid input).
+3. ``stale_scan`` — no scan for ``safety.scan_timeout_s`` (or none yet) stops the robot until
+   one arrives.
+4. ``bumper`` — while any bumper is pressed nothing drives forward (the bumpers cover only the
+   front half, ±90°, so every pressed bumper lies ahead of the forward direction), and the
+   speed is held to the near limit. Its name wins over the two below, its limits apply with them.
+5. ``nan_scan`` — a scan without a single finite beam means "everything ahead is closer than
+   range_min" (or the sensor is broken): forward motion is refused at once, turning in place
+   and reversing at the near speed stay allowed so the robot can get away from a wall it is
+   facing; if it lasts ``safety.nan_scan_stop_s`` the robot stops entirely.
+6. the contest speed rule — always |v| ≤ max_speed; |v| ≤ near_speed when the robot's edge may
+   be within ``near_distance_m`` of an obstacle *by the next ticks*. The clearance estimate is the
+   smaller of (a) the current scan (NaN beams count as obstacles at range_min) and (b) the map
+   around the pose: occupied cells, and unknown cells when ``unknown_is_obstacle`` (memory of
+   walls beside and behind, which the 60° Kinect no longer sees). The robot slows when that
+   clearance is under near_distance + near_margin + horizon travel + the braking distance at
+   1 m/s², so it is slow *before* it is near, forwards or backwards (``limited``).
+
+The limits commanded sit ``speed_margin_frac`` under the rule's. No clock, no I/O.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from mazebot.config import MazebotConfig
+from mazebot.explore.base import Observation
+from mazebot.mapping.grid import OCCUPIED, UNKNOWN, OccupancyGrid
+from mazebot.msgs import Pose2D, Twist
+
+STATES = ("ok", "limited", "bumper", "stale_scan", "nan_scan", "odom_jump", "time_limit")
+
+
+@dataclass(frozen=True, slots=True)
+class GovernorOutput:
+    twist: Twist
+    state: str
+    reason: str
+    telemetry: dict[str, Any] = field(default_factory=dict)
+
+
+def scan_clearance_m(obs: Observation, config: MazebotConfig) -> float:
+    """Edge-to-obstacle distance seen in the current scan (inf without a scan or a return)."""
+    scan = obs.scan
+    if scan is None or len(scan.ranges) == 0:
+        return math.inf
+    r = np.asarray(scan.ranges, dtype=np.float64)
+    a = scan.angles_rad
+    use = np.isfinite(r) & (r >= scan.range_min) & (r <= scan.range_max)
+    close = np.isnan(r) | (r < scan.range_min)
+    rr = np.where(use, r, scan.range_min)
+    pick = use | close if config.safety.nan_beam_is_near else use
+    if not np.any(pick):
+        return math.inf
+    mx = config.laser.mount_x_m
+    d = np.hypot(mx + rr[pick] * np.cos(a[pick]), rr[pick] * np.sin(a[pick]))
+    return float(np.min(d)) - config.robot.radius_m
+
+
+def map_clearance_m(
+    pose: Pose2D, grid: OccupancyGrid, config: MazebotConfig, reach_m: float
+) -> float:
+    """Edge distance to the nearest occupied (or unknown, if so configured) map cell within
+    ``reach_m`` of the centre; inf when there is none. Unknown cells under the footprint are
+    ignored (the robot stands there); occupied ones are not."""
+    res = grid.resolution_m
+    r0, c0 = grid.world_to_cell(np.array(pose.x_m - reach_m), np.array(pose.y_m - reach_m))
+    r1, c1 = grid.world_to_cell(np.array(pose.x_m + reach_m), np.array(pose.y_m + reach_m))
+    r0, c0 = max(int(r0), 0), max(int(c0), 0)
+    r1, c1 = min(int(r1), grid.height - 1), min(int(c1), grid.width - 1)
+    if r0 > r1 or c0 > c1:
+        return -math.inf if config.safety.unknown_is_obstacle else math.inf
+    win = grid.data[r0 : r1 + 1, c0 : c1 + 1]
+    ys = grid.origin_y_m + (np.arange(r0, r1 + 1) + 0.5) * res
+    xs = grid.origin_x_m + (np.arange(c0, c1 + 1) + 0.5) * res
+    dist = np.hypot(xs[None, :] - pose.x_m, ys[:, None] - pose.y_m)
+    radius = config.robot.radius_m
+    mask = win >= OCCUPIED // 2
+    if config.safety.unknown_is_obstacle:
+        mask |= (win == UNKNOWN) & (dist >= radius)
+    mask &= dist <= reach_m
+    if not np.any(mask):
+        return math.inf
+    return float(np.min(dist[mask])) - res * math.sqrt(0.5) - radius
+
+
+class Governor:
+    """Filters the desired twist each tick; see the module docstring for the rules."""
+
+    def __init__(self, config: MazebotConfig) -> None:
+        self.config = config
+        self.reset()
+
+    def reset(self) -> None:
+        self._last_odom: Pose2D | None = None
+        self._jump_until_s = -math.inf
+        self._last_scan_arrival_s: float | None = None
+        self._nan_since_s: float | None = None
+        self._last_cmd = Twist()
+
+    # -- helpers -------------------------------------------------------------------------
+    def _braking_m(self, v0: float) -> float:
+        c = self.config
+        near = c.contest.near_speed_mps
+        if v0 <= near:
+            return 0.0
+        return (v0 * v0 - near * near) / (2.0 * c.robot.accel_linear_mps2)
+
+    def _stop(self, state: str, reason: str, tele: dict[str, Any]) -> GovernorOutput:
+        self._last_cmd = Twist()
+        tele.update(cap_mps=0.0, state=state, reason=reason)
+        return GovernorOutput(Twist(), state, reason, tele)
+
+    # -- the tick ------------------------------------------------------------------------
+    def step(
+        self, obs: Observation, grid: OccupancyGrid, desired: Twist, t_s: float
+    ) -> GovernorOutput:
+        cfg = self.config
+        sc, con = cfg.safety, cfg.contest
+        tele: dict[str, Any] = {}
+        if obs.scan is not None and (obs.scan_is_new or self._last_scan_arrival_s is None):
+            self._last_scan_arrival_s = t_s
+
+        # 1. time limit
+        if t_s >= con.time_limit_s - 1e-9:
+            return self._stop("time_limit", f"time limit {con.time_limit_s:g} s reached", tele)
+
+        # 2. odometry sanity
+        p = obs.odom.pose
+        if not all(math.isfinite(v) for v in (p.x_m, p.y_m, p.yaw_rad)):
+            self._jump_until_s = t_s + sc.odom_jump_hold_s
+            return self._stop("odom_jump", "odometry is not finite", tele)
+        if self._last_odom is not None:
+            step_m = math.hypot(p.x_m - self._last_odom.x_m, p.y_m - self._last_odom.y_m)
+            tele["odom_step_m"] = step_m
+            if step_m > sc.odom_jump_m:
+                self._jump_until_s = t_s + sc.odom_jump_hold_s
+                self._last_odom = p
+                return self._stop(
+                    "odom_jump", f"odometry jumped {step_m:.2f} m in one tick", tele
+                )
+        self._last_odom = p
+        if t_s < self._jump_until_s:
+            return self._stop("odom_jump", "holding after an odometry jump", tele)
+
+        # 3. stale scan
+        if obs.scan is None or self._last_scan_arrival_s is None:
+            return self._stop("stale_scan", "no scan yet", tele)
+        age = t_s - self._last_scan_arrival_s
+        tele["scan_age_s"] = age
+        if age > sc.scan_timeout_s + 1e-9:
+            return self._stop("stale_scan", f"no scan for {age:.2f} s", tele)
+
+        # 5. all-NaN scan (the full stop after nan_scan_stop_s; the forward refusal below)
+        ranges = np.asarray(obs.scan.ranges, dtype=np.float64)
+        all_nan = len(ranges) == 0 or not np.any(np.isfinite(ranges))
+        if all_nan:
+            if self._nan_since_s is None:
+                self._nan_since_s = t_s
+            if t_s - self._nan_since_s >= sc.nan_scan_stop_s:
+                return self._stop(
+                    "nan_scan", f"no finite beam for {t_s - self._nan_since_s:.1f} s", tele
+                )
+        else:
+            self._nan_since_s = None
+
+        # 6. the speed rule (computed first; states below override its name). The robot may be
+        # at up to max speed by the next tick, so the horizon and braking use that bound.
+        vmax = con.max_speed_mps
+        need = (
+            con.near_distance_m
+            + sc.near_margin_m
+            + sc.horizon_ticks * vmax * cfg.sim.dt_s
+            + self._braking_m(vmax)
+        )
+        d_scan = scan_clearance_m(obs, cfg)
+        d_map = map_clearance_m(obs.pose, grid, cfg, need + cfg.robot.radius_m + grid.resolution_m)
+        clearance = min(d_scan, d_map)
+        near = clearance <= need
+        k = 1.0 - sc.speed_margin_frac
+        cap = (con.near_speed_mps if near else con.max_speed_mps) * k
+        tele.update(
+            clearance_scan_m=_j(d_scan),
+            clearance_map_m=_j(d_map),
+            clearance_m=_j(clearance),
+            slow_below_m=need,
+            near=bool(near),
+        )
+
+        v = float(desired.linear_x) if math.isfinite(desired.linear_x) else 0.0
+        w = float(desired.angular_z) if math.isfinite(desired.angular_z) else 0.0
+        state, reason = "ok", ""
+        if abs(v) > cap:
+            state = "limited"
+            reason = (
+                f"near an obstacle (clearance {clearance:.2f} m ≤ {need:.2f} m)"
+                if near
+                else "above the contest speed limit"
+            )
+        v = max(-cap, min(cap, v))
+
+        if all_nan:
+            cap = min(cap, con.near_speed_mps * k)
+            v = max(-cap, min(0.0, v))
+            state, reason = "nan_scan", "no finite beam: forward refused, turning allowed"
+        # 4. bumpers (above the speed rule and the NaN rule)
+        if any(obs.bumpers):
+            cap = min(cap, con.near_speed_mps * k)
+            v = max(-cap, min(0.0, v))
+            names = [n for n, b in zip(("left", "center", "right"), obs.bumpers, strict=True) if b]
+            state, reason = "bumper", f"bumper pressed ({', '.join(names)}): no forward motion"
+
+        out = Twist(v, w)
+        self._last_cmd = out
+        tele.update(cap_mps=cap, state=state, reason=reason)
+        return GovernorOutput(out, state, reason, tele)
+
+
+def _j(x: float) -> float | None:
+    """JSON-safe float (None for ±inf/NaN)."""
+    return float(x) if math.isfinite(x) else None

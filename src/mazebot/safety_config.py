@@ -1,0 +1,37 @@
+"""Safety governor parameters (owned by mazebot.safety)."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict, Field
+
+
+class SafetyConfig(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    scan_timeout_s: float = Field(0.5, gt=0, description="stop when no scan for this long, s")
+    odom_jump_m: float = Field(0.5, gt=0, description="an odometry step larger than this stops, m")
+    odom_jump_hold_s: float = Field(
+        0.5, ge=0, description="stay stopped this long after an odometry jump, s"
+    )
+    nan_scan_stop_s: float = Field(
+        5.0,
+        ge=0,
+        description="an all-NaN scan blocks forward motion at once; after this long a full stop, s",
+    )
+    near_margin_m: float = Field(
+        0.10,
+        ge=0,
+        description="extra clearance for map/odometry error before the near-obstacle limit, m",
+    )
+    horizon_ticks: int = Field(
+        2, ge=1, description="ticks of travel at the current speed added to the clearance"
+    )
+    speed_margin_frac: float = Field(
+        0.05, ge=0, lt=1, description="commanded limits sit this fraction under the rule's"
+    )
+    unknown_is_obstacle: bool = Field(
+        True, description="unknown map cells near the robot count as possible obstacles"
+    )
+    nan_beam_is_near: bool = Field(
+        True, description="a NaN beam counts as an obstacle at range_min (it is closer than that)"
+    )

@@ -1,0 +1,47 @@
+"""A Kinect-like laser (depthimage_to_laserscan): exact ray casts, Gaussian noise, NaN gaps.
+
+Beam i points at angle_min + i·angle_increment in the laser frame, which sits `mount_x_m`
+ahead of the base centre (negative: behind) with the base's heading. Ranges outside
+[range_min, range_max] are NaN, as the real driver publishes them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mazebot.config import LaserConfig
+from mazebot.msgs import LaserScan, Pose2D
+from mazebot.sim.geometry import WorldGeometry
+
+
+class Laser:
+    def __init__(self, config: LaserConfig, geometry: WorldGeometry) -> None:
+        self.config = config
+        self.geometry = geometry
+        self._offsets = config.angle_min_rad + config.angle_increment_rad * np.arange(config.beams)
+        self._angle_max = float(self._offsets[-1])
+
+    def origin(self, pose: Pose2D) -> tuple[float, float]:
+        """The laser's position in the world for a base pose."""
+        m = self.config.mount_x_m
+        return pose.x_m + m * math.cos(pose.yaw_rad), pose.y_m + m * math.sin(pose.yaw_rad)
+
+    def scan(self, pose: Pose2D, stamp_s: float, rng: np.random.Generator) -> LaserScan:
+        c = self.config
+        ox, oy = self.origin(pose)
+        ranges = self.geometry.cast(ox, oy, pose.yaw_rad + self._offsets, c.range_max_m + 1.0)
+        if c.noise_sigma_m > 0:
+            ranges = ranges + rng.normal(0.0, c.noise_sigma_m, ranges.shape)
+        ranges[(ranges < c.range_min_m) | (ranges > c.range_max_m)] = np.nan
+        ranges.setflags(write=False)
+        return LaserScan(
+            stamp_s=stamp_s,
+            angle_min=c.angle_min_rad,
+            angle_max=self._angle_max,
+            angle_increment=c.angle_increment_rad,
+            range_min=c.range_min_m,
+            range_max=c.range_max_m,
+            ranges=ranges,
+        )

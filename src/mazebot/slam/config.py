@@ -1,0 +1,71 @@
+"""SLAM parameters (owned by mazebot.slam); every field documents its unit.
+
+Defaults were chosen by measurement on the Intel Research Lab and ACES logs and in the simulator
+(see docs/benchmarks.md, section "SLAM").
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+
+class SlamConfig(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+    particles: int = Field(30, ge=1, le=1000, description="number of particles")
+    resolution_m: float = Field(0.05, gt=0, description="map cell size, m")
+    tile_cells: int = Field(32, ge=4, le=256, description="side of a copy-on-write map tile, cells")
+    map_extent_m: float = Field(
+        204.8, gt=0, description="side of the square the maps may cover, centred on the start, m"
+    )
+    linear_update_m: float = Field(
+        0.5, ge=0, description="process a scan after this much travel since the last one, m"
+    )
+    angular_update_rad: float = Field(
+        0.25, ge=0, description="... or after this much rotation since the last one, rad"
+    )
+    srr: float = Field(0.1, ge=0, description="translation σ per metre of translation, m/m")
+    srt: float = Field(0.2, ge=0, description="rotation σ per metre of translation, rad/m")
+    str_: float = Field(
+        0.1, ge=0, alias="str", description="translation σ per radian of rotation, m/rad"
+    )
+    stt: float = Field(0.2, ge=0, description="rotation σ per radian of rotation, rad/rad")
+    min_sigma_m: float = Field(0.005, gt=0, description="floor of the translation σ, m")
+    min_sigma_rad: float = Field(0.005, gt=0, description="floor of the rotation σ, rad")
+    usable_range_m: float = Field(
+        15.0, gt=0, description="beams longer than this clear free space up to it, no hit, m"
+    )
+    nan_beams: Literal["ignore", "free"] = Field(
+        "ignore", description="NaN beams: ignored, or treated as 'no return' (clear free space)"
+    )
+    match_beams: int = Field(60, ge=3, description="at most this many beams used for matching")
+    map_beams: int = Field(360, ge=3, description="at most this many beams folded into the maps")
+    lstep_m: float = Field(0.05, gt=0, description="first translation step of the matcher, m")
+    astep_rad: float = Field(0.05, gt=0, description="first rotation step of the matcher, rad")
+    match_levels: int = Field(5, ge=1, le=12, description="step halvings of the matcher")
+    sigma_score_m: float = Field(0.05, gt=0, description="σ of the matcher's score kernel, m")
+    sigma_lik_m: float = Field(0.075, gt=0, description="σ of the beam likelihood, m")
+    null_lik: float = Field(
+        -0.5, le=0, description="log-likelihood of a beam without a match, nats"
+    )
+    occ_threshold: float = Field(
+        0.25, gt=0, lt=1, description="hits/visits above which a cell is occupied"
+    )
+    min_score_frac: float = Field(
+        0.15, ge=0, le=1, description="keep the odometry pose when score < this × beams"
+    )
+    likelihood_gain: float = Field(
+        0.02, gt=0, description="weight = gain × log-likelihood (beams are correlated), 1"
+    )
+    proposal: Literal["gaussian", "mode"] = Field(
+        "gaussian",
+        description="gaussian: draw from the Gaussian fitted around the match (improved "
+        "proposal); mode: take the matched pose",
+    )
+    lattice_m: float = Field(0.02, gt=0, description="spacing of the proposal lattice, m")
+    lattice_rad: float = Field(0.01, gt=0, description="spacing of the proposal lattice, rad")
+    resample_threshold: float = Field(
+        0.5, gt=0, le=1, description="resample when N_eff < this × particles"
+    )

@@ -1,0 +1,201 @@
+"""A Rao-Blackwellized particle filter for 2D laser SLAM (GMapping class).
+
+`ParticleFilter.step(odom_pose, scan)` folds one scan in. The first scan builds the initial map
+(shared by all particles) at the map-frame origin: the map frame is the base pose at the first
+scan. Later scans are processed only after `linear_update_m` of travel or `angular_update_rad`
+of rotation since the last processed one (others return False and change nothing). A processed
+scan: sample each particle's odometry motion (gmapping's srr, srt, str, stt), match the scan
+against the particle's own map (`matcher.match_all`), update the weights with the scan
+likelihood, resample (low variance) when N_eff < threshold × N, and fold the scan into every
+particle's map. Randomness comes only from the Generator passed in.
+
+The filter keeps every particle's ancestry, so `trajectory()` is the best particle's whole path
+(one pose per processed scan), consistent with its map (`grid()`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mazebot.mapping.grid import OccupancyGrid
+from mazebot.msgs import LaserScan, Pose2D
+from mazebot.slam.beams import Beams, prepare
+from mazebot.slam.config import SlamConfig
+from mazebot.slam.matcher import match_all
+from mazebot.slam.raycast import integrate
+from mazebot.slam.tilemap import TilePool, render
+
+
+def _compose(p: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """Row-wise p ⊕ d for arrays of (x, y, yaw)."""
+    c, s = np.cos(p[:, 2]), np.sin(p[:, 2])
+    out = np.empty_like(p)
+    out[:, 0] = p[:, 0] + c * d[:, 0] - s * d[:, 1]
+    out[:, 1] = p[:, 1] + s * d[:, 0] + c * d[:, 1]
+    out[:, 2] = (p[:, 2] + d[:, 2] + np.pi) % (2 * np.pi) - np.pi
+    return out
+
+
+class ParticleFilter:
+    """The filter state; not thread-safe, one instance per run."""
+
+    def __init__(self, cfg: SlamConfig, rng: np.random.Generator, mount: Pose2D):
+        self.cfg = cfg
+        self.rng = rng
+        self.n = cfg.particles
+        self.mount = np.array([mount.x_m, mount.y_m, mount.yaw_rad])
+        self.pool = TilePool(self.n, cfg.resolution_m, cfg.tile_cells, cfg.map_extent_m)
+        self.poses = np.zeros((self.n, 3))
+        self.logw = np.zeros(self.n)
+        self.path_score = np.zeros(self.n)  # accumulated log weight, inherited on resampling
+        self.last_odom: Pose2D | None = None
+        self.hist_poses: list[np.ndarray] = []
+        self.hist_parent: list[np.ndarray] = []
+        self.resamples = 0
+        self.map_version = 0
+        self._grid: OccupancyGrid | None = None
+        self._grid_version = -1
+        self._prm = np.array(
+            [cfg.occ_threshold, cfg.sigma_score_m**2, cfg.sigma_lik_m**2, cfg.null_lik]
+        )
+
+    @property
+    def steps(self) -> int:
+        return len(self.hist_poses)
+
+    @property
+    def best(self) -> int:
+        return int(np.argmax(self.path_score))
+
+    def best_pose(self) -> Pose2D:
+        x, y, a = self.poses[self.best]
+        return Pose2D(float(x), float(y), float(a))
+
+    def due(self, odom_pose: Pose2D) -> bool:
+        """Whether a scan at this odometry pose would be processed."""
+        if self.last_odom is None:
+            return True
+        d = odom_pose.relative_to(self.last_odom)
+        return (
+            math.hypot(d.x_m, d.y_m) >= self.cfg.linear_update_m
+            or abs(d.yaw_rad) >= self.cfg.angular_update_rad
+        )
+
+    def step(self, odom_pose: Pose2D, scan: LaserScan) -> bool:
+        """Fold one scan in when due; True when the filter processed it."""
+        if not self.due(odom_pose):
+            return False
+        beams = prepare(scan, self.cfg)
+        if self.last_odom is None:
+            if beams.n_hits == 0:
+                return False  # wait for a scan that sees something to start the map
+            self._integrate(beams, self.poses[:1], first=True)
+            self.pool.share_from(0)
+        else:
+            d = odom_pose.relative_to(self.last_odom)
+            self._predict_and_correct(np.array([d.x_m, d.y_m, d.yaw_rad]), beams)
+            self._integrate(beams, self.poses)
+        self.last_odom = odom_pose
+        return True
+
+    def _predict_and_correct(self, delta: np.ndarray, beams: Beams) -> None:
+        cfg, n = self.cfg, self.n
+        trans = math.hypot(delta[0], delta[1])
+        rot = abs(delta[2])
+        sig = np.array(
+            [
+                max(cfg.srr * abs(delta[0]) + cfg.str_ * rot, cfg.min_sigma_m),
+                max(cfg.srr * abs(delta[1]) + cfg.str_ * rot, cfg.min_sigma_m),
+                max(cfg.stt * rot + cfg.srt * trans, cfg.min_sigma_rad),
+            ]
+        )
+        noisy = delta[None, :] + sig[None, :] * self.rng.standard_normal((n, 3))
+        predicted = _compose(self.poses, noisy)
+        prior = _compose(self.poses, np.repeat(delta[None, :], n, axis=0))
+        sxy = max(sig[0], sig[1])
+        sigma = np.repeat(np.array([[sxy, sxy, sig[2]]]), n, axis=0)
+        normals = self.rng.standard_normal((n, 3))
+        nb = len(beams.match_x)
+        if nb >= 3:
+            steps = np.array(
+                [
+                    cfg.lstep_m,
+                    cfg.astep_rad,
+                    cfg.match_levels,
+                    cfg.min_score_frac * nb,
+                    cfg.lattice_m,
+                    cfg.lattice_rad,
+                    cfg.likelihood_gain,
+                    1.0 if cfg.proposal == "gaussian" else 0.0,
+                ]
+            )
+            poses, dlogw, _scores = match_all(
+                self.pool.tables, self.pool.cells, self.pool.res, self.pool.origin_m,
+                self.pool.tile, predicted, prior, self.mount, beams.match_x, beams.match_y,
+                beams.free_x, beams.free_y, self._prm, steps, sigma, normals,
+            )  # fmt: skip
+        else:  # nothing to match against: odometry only, weights unchanged
+            poses, dlogw = predicted, np.zeros(n)
+        poses[:, 2] = (poses[:, 2] + np.pi) % (2 * np.pi) - np.pi
+        self.poses = poses
+        self.logw += dlogw
+        self.path_score += dlogw
+        self.logw -= self.logw.max()
+        w = np.exp(self.logw)
+        w /= w.sum()
+        parents = np.arange(n)
+        if 1.0 / float(np.sum(w * w)) < cfg.resample_threshold * n:
+            parents = self._low_variance(w)
+            self.pool.resample(parents)
+            self.poses = self.poses[parents]
+            self.path_score = self.path_score[parents]
+            self.logw = np.zeros(n)
+            self.resamples += 1
+        self.hist_poses.append(poses.copy())
+        self.hist_parent.append(parents)
+
+    def _low_variance(self, w: np.ndarray) -> np.ndarray:
+        u = (self.rng.random() + np.arange(self.n)) / self.n
+        idx = np.searchsorted(np.cumsum(w), u)
+        return np.minimum(idx, self.n - 1).astype(np.int64)
+
+    def _integrate(self, beams: Beams, poses: np.ndarray, first: bool = False) -> None:
+        if len(beams.map_x) == 0:
+            return
+        c, s = np.cos(poses[:, 2:3]), np.sin(poses[:, 2:3])
+        lx = poses[:, 0:1] + c * self.mount[0] - s * self.mount[1]
+        ly = poses[:, 1:2] + s * self.mount[0] + c * self.mount[1]
+        la = poses[:, 2:3] + self.mount[2]
+        ex = lx + np.cos(la) * beams.map_x[None, :] - np.sin(la) * beams.map_y[None, :]
+        ey = ly + np.sin(la) * beams.map_x[None, :] + np.cos(la) * beams.map_y[None, :]
+        xs = np.concatenate([ex, lx], axis=1)
+        ys = np.concatenate([ey, ly], axis=1)
+        self.pool.reserve(self.pool.bound_tiles(xs, ys))
+        integrate(
+            self.pool.tables[:1] if first else self.pool.tables, self.pool.cells, self.pool.refc,
+            self.pool.free, self.pool.top, self.pool.res, self.pool.origin_m, self.pool.tile,
+            poses, self.mount, beams.map_x, beams.map_y, beams.map_hit,
+        )  # fmt: skip
+        self.map_version += 1
+
+    def trajectory(self) -> np.ndarray:
+        """The best particle's pose at every processed scan, shape (steps + 1, 3); row 0 = start."""
+        j = self.best
+        out = np.zeros((len(self.hist_poses) + 1, 3))
+        for k in range(len(self.hist_poses) - 1, -1, -1):
+            i = int(self.hist_parent[k][j])
+            out[k + 1] = self.hist_poses[k][i]
+            j = i
+        return out
+
+    def grid(self) -> OccupancyGrid:
+        """The best particle's map (cached until the map changes)."""
+        if self._grid is None or self._grid_version != self.map_version:
+            p = self.pool
+            data, tx0, ty0 = render(p.tables[self.best], p.cells, p.tile, self.cfg.occ_threshold)
+            span = p.tile * p.res
+            self._grid = OccupancyGrid(p.res, p.origin_m + tx0 * span, p.origin_m + ty0 * span, data)
+            self._grid_version = self.map_version
+        return self._grid

@@ -1,0 +1,208 @@
+"""Scan matching of every particle against its own map (numba), gmapping-style.
+
+A beam's endpoint is compared with the mean hit points of the occupied cells in the 3 × 3 cells
+around it, skipping a cell whose neighbour one step back along the beam is occupied (the beam
+would have passed through a wall: the far side of a wall never matches). With `d` the distance
+to the nearest such mean point:
+
+* score      = Σ exp(−d² / 2σ_s²)               (what the hill climber maximises)
+* likelihood = Σ −d² / 2σ_l²,  or `null_lik` for a beam without a match  (log, per beam)
+
+`match_all` climbs from each particle's predicted pose in ±x, ±y, ±yaw steps, halving the steps
+when no move improves, and then (optionally) draws the new pose from the Gaussian fitted to the
+likelihood of a 3 × 3 × 3 lattice around the optimum times the motion prior (the improved
+proposal of Grisetti et al. 2007); the particle's log weight gains log Σ of that lattice.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+
+@nb.njit(cache=True, inline="always")
+def _cell(table, cells, gx, gy, tile, side):  # pragma: no cover - numba
+    if gx < 0 or gy < 0:
+        return -1
+    tx = gx // tile
+    ty = gy // tile
+    if tx >= side or ty >= side:
+        return -1
+    return table[ty, tx]
+
+
+@nb.njit(cache=True)
+def evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm):  # pragma: no cover
+    """(score, log-likelihood, matched beams) of one pose; prm = occ, σ_s², σ_l², null_lik."""
+    occ, s2s, s2l, null_lik = prm[0], prm[1], prm[2], prm[3]
+    side = table.shape[0]
+    c = math.cos(a)
+    s = math.sin(a)
+    lx = x + c * mount[0] - s * mount[1]
+    ly = y + s * mount[0] + c * mount[1]
+    cl = math.cos(a + mount[2])
+    sl = math.sin(a + mount[2])
+    inv = 1.0 / res
+    score = 0.0
+    lik = 0.0
+    n = 0
+    for b in range(bx.shape[0]):
+        ex = lx + cl * bx[b] - sl * by[b]
+        ey = ly + sl * bx[b] + cl * by[b]
+        px = lx + cl * fx[b] - sl * fy[b]
+        py = ly + sl * fx[b] + cl * fy[b]
+        gx = int(math.floor((ex - origin) * inv))
+        gy = int(math.floor((ey - origin) * inv))
+        hx = int(math.floor((px - origin) * inv))
+        hy = int(math.floor((py - origin) * inv))
+        best = 1e18
+        for dy in range(-1, 2):
+            for dx in range(-1, 2):
+                cx = gx + dx
+                cy = gy + dy
+                t = _cell(table, cells, cx, cy, tile, side)
+                if t < 0:
+                    continue
+                iy = cy % tile
+                ix = cx % tile
+                v = cells[t, iy, ix, 0]
+                h = cells[t, iy, ix, 1]
+                if v <= 0.0 or h <= occ * v:
+                    continue
+                ft = _cell(table, cells, hx + dx, hy + dy, tile, side)
+                if ft >= 0:
+                    fiy = (hy + dy) % tile
+                    fix = (hx + dx) % tile
+                    fv = cells[ft, fiy, fix, 0]
+                    if fv > 0.0 and cells[ft, fiy, fix, 1] > occ * fv:
+                        continue
+                mx = origin + (cx + 0.5) * res + cells[t, iy, ix, 2] / h
+                my = origin + (cy + 0.5) * res + cells[t, iy, ix, 3] / h
+                d2 = (ex - mx) * (ex - mx) + (ey - my) * (ey - my)
+                if d2 < best:
+                    best = d2
+        if best < 1e17:
+            score += math.exp(-0.5 * best / s2s)
+            lik -= 0.5 * best / s2l
+            n += 1
+        else:
+            lik += null_lik
+    return score, lik, n
+
+
+@nb.njit(cache=True)
+def _climb(table, cells, res, origin, tile, pose, mount, bx, by, fx, fy, prm, lstep, astep, levels):  # pragma: no cover
+    x, y, a = pose[0], pose[1], pose[2]
+    best, _l, _n = evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm)
+    lvl = 0
+    ls = lstep
+    asz = astep
+    while lvl < levels:
+        bs = best
+        bx_, by_, ba_ = x, y, a
+        for m in range(6):
+            cx, cy, ca = x, y, a
+            if m == 0:
+                cx += ls
+            elif m == 1:
+                cx -= ls
+            elif m == 2:
+                cy += ls
+            elif m == 3:
+                cy -= ls
+            elif m == 4:
+                ca += asz
+            else:
+                ca -= asz
+            sc, _l, _n = evaluate(table, cells, res, origin, tile, cx, cy, ca, mount, bx, by, fx, fy, prm)
+            if sc > bs:
+                bs = sc
+                bx_, by_, ba_ = cx, cy, ca
+        if bs > best:
+            best = bs
+            x, y, a = bx_, by_, ba_
+        else:
+            ls *= 0.5
+            asz *= 0.5
+            lvl += 1
+    return x, y, a, best
+
+
+@nb.njit(cache=True)
+def match_all(
+    tables, cells, res, origin, tile, predicted, prior, mount, bx, by, fx, fy, prm, steps, sigma, normals
+):  # pragma: no cover - numba
+    """Match every particle; returns (poses (N,3), log-weight increments (N,), scores (N,)).
+
+    steps = lstep_m, astep_rad, levels, min_score, lattice_m, lattice_rad, gain, use_lattice;
+    prior (N,3) is each particle's odometry prediction and sigma (N,3) its motion-model σ
+    (x, y, yaw), the Gaussian prior of the lattice; normals (N,3) are standard normal draws for the proposal.
+    """
+    n = predicted.shape[0]
+    out = np.empty((n, 3))
+    dlogw = np.empty(n)
+    scores = np.empty(n)
+    lstep, astep, levels, min_score = steps[0], steps[1], int(steps[2]), steps[3]
+    dl, da, gain, use_lattice = steps[4], steps[5], steps[6], steps[7]
+    for p in range(n):
+        table = tables[p]
+        x, y, a, sc = _climb(
+            table, cells, res, origin, tile, predicted[p], mount, bx, by, fx, fy, prm, lstep, astep, levels
+        )
+        scores[p] = sc
+        if sc < min_score:  # matching failed: keep the odometry sample
+            x, y, a = predicted[p, 0], predicted[p, 1], predicted[p, 2]
+            _s, lk, _n = evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm)
+            out[p, 0], out[p, 1], out[p, 2] = x, y, a
+            dlogw[p] = gain * lk
+            continue
+        if use_lattice < 0.5:
+            _s, lk, _n = evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm)
+            out[p, 0], out[p, 1], out[p, 2] = x, y, a
+            dlogw[p] = gain * lk
+            continue
+        # improved proposal: Gaussian fitted on a lattice around the optimum
+        lw = np.empty(27)
+        pts = np.empty((27, 3))
+        k = 0
+        for i in range(-1, 2):
+            for j in range(-1, 2):
+                for q in range(-1, 2):
+                    px = x + i * dl
+                    py = y + j * dl
+                    pa = a + q * da
+                    _s, lk, _n = evaluate(table, cells, res, origin, tile, px, py, pa, mount, bx, by, fx, fy, prm)
+                    ex = (px - prior[p, 0]) / sigma[p, 0]
+                    ey = (py - prior[p, 1]) / sigma[p, 1]
+                    ea = (pa - prior[p, 2]) / sigma[p, 2]
+                    lw[k] = gain * lk - 0.5 * (ex * ex + ey * ey + ea * ea)
+                    pts[k, 0], pts[k, 1], pts[k, 2] = px, py, pa
+                    k += 1
+        m = lw.max()
+        w = np.exp(lw - m)
+        tot = w.sum()
+        dlogw[p] = m + math.log(tot)
+        w /= tot
+        mu = np.zeros(3)
+        for k in range(27):
+            mu += w[k] * pts[k]
+        cov = np.zeros((3, 3))
+        for k in range(27):
+            d = pts[k] - mu
+            cov += w[k] * np.outer(d, d)
+        for i in range(3):
+            cov[i, i] += 1e-10
+        # 3 × 3 Cholesky
+        l00 = math.sqrt(cov[0, 0])
+        l10 = cov[1, 0] / l00
+        l20 = cov[2, 0] / l00
+        l11 = math.sqrt(max(cov[1, 1] - l10 * l10, 1e-12))
+        l21 = (cov[2, 1] - l20 * l10) / l11
+        l22 = math.sqrt(max(cov[2, 2] - l20 * l20 - l21 * l21, 1e-12))
+        z = normals[p]
+        out[p, 0] = mu[0] + l00 * z[0]
+        out[p, 1] = mu[1] + l10 * z[0] + l11 * z[1]
+        out[p, 2] = mu[2] + l20 * z[0] + l21 * z[1] + l22 * z[2]
+    return out, dlogw, scores

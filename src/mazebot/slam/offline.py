@@ -1,0 +1,98 @@
+"""SLAM over a whole recorded log: a pose for every scan and the best particle's map.
+
+`run_log` feeds every scan, with the odometry interpolated at its stamp, to a `ParticleFilter`.
+Scans whose stamp falls into an odometry gap longer than `max_odom_gap_s` (or outside the
+odometry's span) are not given to the filter; they, like every scan the filter skipped under its
+motion thresholds, get the best particle's last corrected pose composed with the odometry since
+(``pose = corrected_k ⊕ (odom_k⁻¹ ⊕ odom_scan)``). Poses are in the map frame (the base pose at
+the first processed scan). Warnings (gaps, scans without hits) are returned, never raised.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from mazebot.mapping.grid import OccupancyGrid
+from mazebot.msgs import Pose2D
+from mazebot.slam.config import SlamConfig
+from mazebot.slam.filter import ParticleFilter, _compose
+from mazebot.slam.log import RecordedLog, odometry_at
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class SlamResult:
+    stamps_s: np.ndarray  # (n,) one per scan of the log
+    poses: np.ndarray  # (n, 3) x_m, y_m, yaw_rad in the map frame
+    processed: np.ndarray  # (n,) bool: the filter processed this scan
+    grid: OccupancyGrid
+    steps: int
+    resamples: int
+    tiles: int
+    map_bytes: int
+    warnings: tuple[str, ...]
+
+
+def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise a⁻¹ ⊕ b."""
+    c, s = np.cos(a[:, 2]), np.sin(a[:, 2])
+    dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    out = np.empty_like(a)
+    out[:, 0] = c * dx + s * dy
+    out[:, 1] = -s * dx + c * dy
+    out[:, 2] = (b[:, 2] - a[:, 2] + np.pi) % (2 * np.pi) - np.pi
+    return out
+
+
+def run_log(
+    log: RecordedLog,
+    cfg: SlamConfig,
+    rng: np.random.Generator,
+    mount: Pose2D,
+    max_odom_gap_s: float = 1.0,
+    progress: Callable[[int, int, ParticleFilter], None] | None = None,
+) -> SlamResult:
+    scans = log.scans
+    stamps = np.array([s.stamp_s for s in scans])
+    look = odometry_at(log, stamps)
+    odom = look.xyyaw
+    usable = look.gap_s <= max_odom_gap_s
+    warnings = list(log.warnings)
+    if (~usable).any():
+        warnings.append(
+            f"{log.source}: {int((~usable).sum())} scan(s) fall into odometry gaps longer than "
+            f"{max_odom_gap_s:g} s; they get odometry-composed poses"
+        )
+    pf = ParticleFilter(cfg, rng, mount)
+    step_of_scan = np.full(len(scans), -1, dtype=np.int64)  # last processed step at or before
+    processed = np.zeros(len(scans), dtype=bool)
+    step_scan: list[int] = []
+    empty = 0
+    for i, scan in enumerate(scans):
+        if usable[i]:
+            o = Pose2D(*odom[i])
+            before = pf.steps + (pf.last_odom is not None)
+            if pf.step(o, scan):
+                processed[i] = True
+                step_scan.append(i)
+            elif pf.last_odom is None:
+                empty += 1
+            del before
+        step_of_scan[i] = len(step_scan) - 1
+        if progress is not None and (i % 50 == 0 or i == len(scans) - 1):
+            progress(i + 1, len(scans), pf)
+    if empty:
+        warnings.append(f"{log.source}: {empty} scan(s) before the first scan with hits were skipped")
+    traj = pf.trajectory()  # row k = pose at processed step k (row 0 = first processed scan)
+    poses = np.zeros((len(scans), 3))
+    if step_scan:
+        k = np.maximum(step_of_scan, 0)
+        ref = np.array(step_scan)[k]
+        rel = _relative(odom[ref], odom)
+        poses = _compose(traj[k], rel)
+    return SlamResult(
+        stamps, poses, processed, pf.grid(), pf.steps, pf.resamples, pf.pool.tiles_in_use,
+        pf.pool.nbytes, tuple(warnings),
+    )  # fmt: skip

@@ -1,0 +1,189 @@
+"""The safety governor's rules on hand-built observations."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from mazebot.config import MazebotConfig
+from mazebot.explore.base import Observation
+from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
+from mazebot.msgs import LaserScan, Odometry, Pose2D, Twist
+from mazebot.safety import Governor, map_clearance_m
+
+CFG = MazebotConfig()
+FAST = Twist(0.2, 0.0)
+
+
+def make_scan(t_s: float, range_m: float | None = 3.0, ranges: np.ndarray | None = None):
+    c = CFG.laser
+    if ranges is None:
+        ranges = np.full(c.beams, np.nan if range_m is None else range_m)
+    return LaserScan(
+        stamp_s=t_s,
+        angle_min=c.angle_min_rad,
+        angle_max=c.angle_min_rad + c.angle_increment_rad * (c.beams - 1),
+        angle_increment=c.angle_increment_rad,
+        range_min=c.range_min_m,
+        range_max=c.range_max_m,
+        ranges=ranges,
+    )
+
+
+def free_grid(value: int = FREE, size_m: float = 6.0) -> OccupancyGrid:
+    res = 0.05
+    n = int(size_m / res)
+    return OccupancyGrid(res, -size_m / 2, -size_m / 2, np.full((n, n), value, dtype=np.int8))
+
+
+def with_box(grid: OccupancyGrid, x0: float, x1: float, y0: float, y1: float) -> OccupancyGrid:
+    data = grid.data.copy()
+    xs, ys = grid.cell_centres()
+    data[(xs >= x0) & (xs <= x1) & (ys >= y0) & (ys <= y1)] = OCCUPIED
+    return OccupancyGrid(grid.resolution_m, grid.origin_x_m, grid.origin_y_m, data)
+
+
+def obs(
+    t_s: float,
+    pose: Pose2D = Pose2D(),
+    scan: LaserScan | None | str = "auto",
+    new: bool = True,
+    bumpers: tuple[bool, bool, bool] = (False, False, False),
+    v_mps: float = 0.0,
+) -> Observation:
+    s = make_scan(t_s) if scan == "auto" else scan
+    return Observation(
+        t_s=t_s,
+        odom=Odometry(t_s, pose, Twist(v_mps, 0.0)),
+        scan=s,  # type: ignore[arg-type]
+        scan_is_new=new,
+        bumpers=bumpers,
+        pose=pose,
+    )
+
+
+def test_open_space_passes_under_max_speed():
+    g = Governor(CFG)
+    out = g.step(obs(0.0), free_grid(), Twist(0.5, 0.3), 0.0)
+    assert out.state == "limited"
+    assert out.twist.linear_x <= CFG.contest.max_speed_mps
+    assert out.twist.angular_z == 0.3
+    out = g.step(obs(0.1), free_grid(), FAST, 0.1)
+    assert out.state == "ok" and out.twist == FAST
+
+
+def test_wall_ahead_in_scan_slows_before_near():
+    g = Governor(CFG)
+    # the laser sits 0.087 m behind the centre: a 0.65 m return is 0.563 m from the centre,
+    # 0.385 m from the edge — not near yet, but within the margin + braking: slow now.
+    out = g.step(obs(0.0, scan=make_scan(0.0, 0.65)), free_grid(), FAST, 0.0)
+    assert out.telemetry["clearance_scan_m"] == pytest.approx(0.385, abs=1e-3)
+    assert out.state == "limited"
+    assert out.twist.linear_x <= CFG.contest.near_speed_mps
+    out = g.step(obs(0.1, scan=make_scan(0.1, 1.5)), free_grid(), FAST, 0.1)
+    assert out.state == "ok"
+
+
+def test_wall_beside_known_only_from_map_slows_and_reverse_counts():
+    g = Governor(CFG)
+    grid = with_box(free_grid(), -1.0, 1.0, 0.45, 0.6)  # a wall 0.27 m from the left edge
+    out = g.step(obs(0.0), grid, Twist(-0.2, 0.0), 0.0)
+    assert out.state == "limited"
+    assert out.twist.linear_x == pytest.approx(-CFG.contest.near_speed_mps * 0.95)
+
+
+def test_unknown_cells_near_count_as_obstacles_but_not_under_the_footprint():
+    pose = Pose2D()
+    unknown = free_grid(UNKNOWN)
+    assert map_clearance_m(pose, unknown, CFG, 0.8) < 0.05
+    data = free_grid().data.copy()
+    xs, ys = free_grid().cell_centres()
+    data[np.hypot(xs, ys) < CFG.robot.radius_m] = UNKNOWN
+    footprint_only = OccupancyGrid(0.05, -3.0, -3.0, data)
+    assert math.isinf(map_clearance_m(pose, footprint_only, CFG, 0.8))
+    cfg = CFG.model_copy(update={"safety": CFG.safety.model_copy(update={"unknown_is_obstacle": False})})
+    assert math.isinf(map_clearance_m(pose, unknown, cfg, 0.8))
+
+
+def test_nan_beams_count_as_close():
+    g = Governor(CFG)
+    r = np.full(CFG.laser.beams, 3.0)
+    r[300:340] = np.nan
+    out = g.step(obs(0.0, scan=make_scan(0.0, ranges=r)), free_grid(), FAST, 0.0)
+    assert out.state == "limited" and out.twist.linear_x <= CFG.contest.near_speed_mps
+
+
+@pytest.mark.parametrize("which", [0, 1, 2])
+def test_pressed_bumper_refuses_forward_motion_but_allows_backing_and_turning(which):
+    g = Governor(CFG)
+    b = tuple(i == which for i in range(3))
+    out = g.step(obs(0.0, bumpers=b), free_grid(), Twist(0.2, 0.5), 0.0)  # type: ignore[arg-type]
+    assert out.state == "bumper"
+    assert out.twist.linear_x == 0.0 and out.twist.angular_z == 0.5
+    out = g.step(obs(0.1, bumpers=b), free_grid(), Twist(-0.2, 0.0), 0.1)  # type: ignore[arg-type]
+    assert out.state == "bumper"
+    assert -CFG.contest.near_speed_mps <= out.twist.linear_x < 0.0
+
+
+def test_stale_scan_stops_and_resumes():
+    g = Governor(CFG)
+    s0 = make_scan(0.0)
+    assert g.step(obs(0.0, scan=s0), free_grid(), FAST, 0.0).state == "ok"
+    assert g.step(obs(0.4, scan=s0, new=False), free_grid(), FAST, 0.4).state == "ok"
+    out = g.step(obs(0.6, scan=s0, new=False), free_grid(), FAST, 0.6)
+    assert out.state == "stale_scan" and out.twist == Twist()
+    assert "no scan" in out.reason and out.telemetry["reason"] == out.reason
+    out = g.step(obs(0.7, scan=make_scan(0.7)), free_grid(), FAST, 0.7)
+    assert out.state == "ok" and out.twist == FAST
+
+
+def test_no_scan_yet_stops():
+    out = Governor(CFG).step(obs(0.0, scan=None, new=False), free_grid(), FAST, 0.0)
+    assert out.state == "stale_scan" and out.twist == Twist()
+
+
+def test_all_nan_scan_refuses_forward_then_stops_then_resumes():
+    g = Governor(CFG)
+    nan = make_scan(0.0, None)
+    out = g.step(obs(0.0, scan=nan), free_grid(), Twist(0.2, 0.4), 0.0)
+    assert out.state == "nan_scan" and out.twist.linear_x == 0.0 and out.twist.angular_z == 0.4
+    t = CFG.safety.nan_scan_stop_s + 0.1
+    out = g.step(obs(t, scan=make_scan(t, None)), free_grid(), Twist(0.2, 0.4), t)
+    assert out.state == "nan_scan" and out.twist == Twist()
+    out = g.step(obs(t + 0.1, scan=make_scan(t + 0.1)), free_grid(), FAST, t + 0.1)
+    assert out.state == "ok" and out.twist == FAST
+
+
+def test_odometry_jump_stops_then_resumes():
+    g = Governor(CFG)
+    assert g.step(obs(0.0), free_grid(), FAST, 0.0).state == "ok"
+    out = g.step(obs(0.1, pose=Pose2D(0.8, 0.0, 0.0)), free_grid(), FAST, 0.1)
+    assert out.state == "odom_jump" and out.twist == Twist() and "0.80 m" in out.reason
+    t = 0.1 + CFG.safety.odom_jump_hold_s - 0.1
+    assert g.step(obs(t, pose=Pose2D(0.8, 0.0, 0.0)), free_grid(), FAST, t).state == "odom_jump"
+    t2 = 0.1 + CFG.safety.odom_jump_hold_s + 0.05
+    out = g.step(obs(t2, pose=Pose2D(0.81, 0.0, 0.0)), free_grid(), FAST, t2)
+    assert out.state == "ok"
+
+
+def test_nan_odometry_stops():
+    out = Governor(CFG).step(obs(0.0, pose=Pose2D(math.nan, 0.0, 0.0)), free_grid(), FAST, 0.0)
+    assert out.state == "odom_jump" and out.twist == Twist()
+
+
+def test_time_limit_stops():
+    g = Governor(CFG)
+    t = CFG.contest.time_limit_s
+    assert g.step(obs(t - 0.1), free_grid(), FAST, t - 0.1).state == "ok"
+    out = g.step(obs(t), free_grid(), FAST, t)
+    assert out.state == "time_limit" and out.twist == Twist()
+
+
+def test_telemetry_is_json_serialisable():
+    import json
+
+    g = Governor(CFG)
+    out = g.step(obs(0.0), free_grid(), FAST, 0.0)
+    json.dumps(out.telemetry)
