@@ -9,7 +9,6 @@ from __future__ import annotations
 import sys
 
 import typer
-from rich.console import Console
 
 from mazebot.errors import MazebotError
 
@@ -20,7 +19,6 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-err_console = Console(stderr=True)
 
 
 def _register() -> None:
@@ -40,7 +38,7 @@ def main() -> None:
     try:
         app()  # click's standalone mode: usage errors exit 2 with a one-line message
     except MazebotError as err:
-        err_console.print(f"mazebot: error: {err}", markup=False, highlight=False)
+        sys.stderr.write(f"mazebot: error: {err}\n")  # one line, never wrapped
         sys.exit(err.exit_code)
     except KeyboardInterrupt:
         sys.exit(130)

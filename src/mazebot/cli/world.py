@@ -1,9 +1,86 @@
-"""`mazebot world` (stub; its owner fills it in)."""
+"""`mazebot world`: make random contest mazes, import Gazebo worlds, draw worlds.
+
+A thin adapter over `mazebot.world`: every bad input is a `WorldError` (one line, exit code 2,
+printed by the top-level `main`); every output file is written atomically.
+"""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import typer
+
+from mazebot.errors import WorldError
+from mazebot.world.io import SDF_SUFFIXES, load_world, save_world
+from mazebot.world.model import World
+
+world_app = typer.Typer(
+    name="world",
+    help="World files: random contest mazes, Gazebo import, pictures.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+
+def _yaml_output(path: Path) -> Path:
+    if path.suffix.lower() in SDF_SUFFIXES:
+        raise WorldError(f"{path}: -o: world files are written as YAML version 1; give a .yaml name")
+    return path
+
+
+def _summary(world: World) -> str:
+    start = "no start" if world.start is None else f"start ({world.start.x_m:g}, {world.start.y_m:g})"
+    return (
+        f"{world.name}: {world.width_m:g} x {world.height_m:g} m, {len(world.boxes)} boxes, "
+        f"{len(world.cylinders)} cylinders, {start}"
+    )
+
+
+@world_app.command("random")
+def random_cmd(
+    seed: int = typer.Option(..., "--seed", help="Seed of the maze; the same seed gives the same file."),
+    output: Path = typer.Option(..., "-o", "--output", help="World file to write (YAML)."),
+    png: Path | None = typer.Option(None, "--png", help="Also draw the maze into this PNG."),
+) -> None:
+    """Draw a random 4.87 x 4.87 m contest maze with a reachable start."""
+    from mazebot.world.random_maze import random_world
+
+    world = random_world(seed)
+    save_world(world, _yaml_output(output))
+    if png is not None:
+        from mazebot.world.render import render_world
+
+        render_world(world, png)
+    typer.echo(f"wrote {output}: {_summary(world)}")
+
+
+@world_app.command("import")
+def import_cmd(
+    source: Path = typer.Argument(..., help="Gazebo .world (SDF) file."),
+    output: Path = typer.Option(..., "-o", "--output", help="World file to write (YAML)."),
+) -> None:
+    """Convert a Gazebo .world file into a version-1 world file."""
+    from mazebot.world.sdf import load_sdf
+
+    world = load_sdf(source)
+    save_world(world, _yaml_output(output))
+    typer.echo(f"wrote {output}: {_summary(world)}")
+
+
+@world_app.command("show")
+def show_cmd(
+    source: Path = typer.Argument(..., help="World file (YAML) or Gazebo .world."),
+    output: Path = typer.Option(..., "-o", "--output", help="PNG to write."),
+) -> None:
+    """Draw a world (arena, obstacles, start pose) into a PNG."""
+    from mazebot.world.render import render_world
+
+    world = load_world(source)
+    render_world(world, output)
+    typer.echo(f"wrote {output}: {_summary(world)}")
 
 
 def register(app: typer.Typer) -> None:
-    """Add the `world` command(s) to the top-level app."""
+    """Add the `world` command group to the top-level app."""
+    app.add_typer(world_app, name="world")

@@ -3,7 +3,8 @@
 - coverage: share of explorable truth cells whose map cell is free.
 - wall recall: share of true surface cells with a map-occupied cell centre within 0.10 m.
 - wall precision: share of map-occupied cells whose centre is within 0.10 m of (or inside) a
-  true obstacle; 1.0 for a map with no occupied cell (nothing claimed, nothing wrong).
+  true obstacle (beyond the arena, only within 0.10 m of the wall); 1.0 for a map with no
+  occupied cell (nothing claimed, nothing wrong).
 - false free: map-free cells lying deeper than 0.10 m inside an obstacle (count and share of
   the map's free cells).
 """
@@ -14,7 +15,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from mazebot.eval.truth import NEAR_M, GroundTruth
+from mazebot.eval.truth import GroundTruth
 from mazebot.mapping.grid import FREE, OCCUPIED, OccupancyGrid
 
 
@@ -46,11 +47,11 @@ def map_measures(truth: GroundTruth, grid: OccupancyGrid) -> MapMeasures:
     occ = flat == OCCUPIED
     free = flat == FREE
     n_occ = int(occ.sum())
-    precision = float(np.mean(link.sd_map[occ] <= NEAR_M)) if n_occ else 1.0
+    precision = float(np.mean(link.near_obstacle[occ])) if n_occ else 1.0
     nb = link.surface_nbrs
     hit = np.where(nb >= 0, occ[np.maximum(nb, 0)], False).any(axis=1)
     recall = float(hit.mean()) if hit.size else 1.0
-    ff = int(np.count_nonzero(free & (link.sd_map < -NEAR_M)))
+    ff = int(np.count_nonzero(free & link.deep_inside))
     n_free = int(free.sum())
     return MapMeasures(
         coverage=coverage(truth, grid),

@@ -4,7 +4,8 @@
 arena plus a border, with the exact signed distance of every cell centre. Explorable cells are
 the free cells 4-connected to the start cell; surface cells are obstacle cells (walls included)
 4-adjacent to an explorable cell. `link(grid)` precomputes, for one map geometry, which map cell
-each truth cell falls in and the true signed distance of every map cell centre, so that the
+each truth cell falls in and where every map cell centre lies relative to the true obstacles
+(outside the arena is solid; only its first 0.10 m counts as wall for precision), so that the
 measures themselves are a few array lookups (cheap enough to evaluate every second of a run).
 """
 
@@ -16,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-from mazebot.mapping.grid import OccupancyGrid
+from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from mazebot.msgs import Pose2D
 from mazebot.world.model import World, distance_to_obstacles
 
@@ -29,7 +30,8 @@ class MapLink:
 
     key: tuple
     explorable_flat: np.ndarray  # map flat index of each explorable truth cell (−1: off-map)
-    sd_map: np.ndarray  # true signed distance at each map cell centre, flat
+    near_obstacle: np.ndarray  # flat bool: map cell centre within NEAR_M of a true obstacle
+    deep_inside: np.ndarray  # flat bool: map cell centre deeper than NEAR_M inside an obstacle
     surface_nbrs: np.ndarray  # (n_surface, K) map flat indices within NEAR_M (−1 padding)
 
 
@@ -96,6 +98,11 @@ class GroundTruth:
         )
         sd_map = np.full(h * w, -pad, dtype=np.float64)
         sd_map[near] = distance_to_obstacles(self.world, wx[near], wy[near])
+        # Outside the arena is solid for false-free, but only the walls' first NEAR_M count as
+        # "an obstacle" for precision (an occupied cell 1 m beyond a wall is wrong).
+        in_arena = (wx >= 0) & (wx <= self.world.width_m) & (wy >= 0) & (wy <= self.world.height_m)
+        near_obstacle = (sd_map <= NEAR_M) & (in_arena | (sd_map >= -NEAR_M))
+        deep_inside = sd_map < -NEAR_M
         # map cells whose centre lies within NEAR_M of each surface cell centre
         reach = int(math.ceil(NEAR_M / grid.resolution_m)) + 1
         offs = np.arange(-reach, reach + 1) * grid.resolution_m
@@ -110,5 +117,24 @@ class GroundTruth:
         ok = np.hypot(ccx - mx[:, None], ccy - my[:, None]) <= NEAR_M + 1e-9
         ok &= (r >= 0) & (r < h) & (c >= 0) & (c < w)
         nbrs = np.where(ok, r * w + c, -1)
-        self._link = MapLink(key, explorable_flat, sd_map, nbrs)
+        self._link = MapLink(key, explorable_flat, near_obstacle, deep_inside, nbrs)
         return self._link
+
+    def as_grid(self, resolution_m: float = 0.05, size_m: float = 16.0) -> OccupancyGrid:
+        """The perfect map in the map frame: explorable space free, a one-cell obstacle skin
+        occupied, everything else unknown (the oracle map; also the measures' own check)."""
+        n = int(math.ceil(size_m / resolution_m))
+        o = -0.5 * n * resolution_m
+        grid = OccupancyGrid(resolution_m, o, o, np.zeros((n, n), dtype=np.int8))
+        mx, my = grid.cell_centres()
+        wx, wy = self.to_world(mx, my)
+        col = np.floor((wx - self.origin) / self.res).astype(np.int64)
+        row = np.floor((wy - self.origin) / self.res).astype(np.int64)
+        inside = (row >= 0) & (row < self.sd.shape[0]) & (col >= 0) & (col < self.sd.shape[1])
+        rr, cc = np.where(inside, row, 0), np.where(inside, col, 0)
+        explorable = inside & self.explorable[rr, cc]
+        sd = distance_to_obstacles(self.world, wx, wy)
+        data = np.full(mx.shape, UNKNOWN, dtype=np.int8)
+        data[(sd <= 0) & (sd > -resolution_m) & inside & self.surface[rr, cc]] = OCCUPIED
+        data[explorable] = FREE
+        return OccupancyGrid(resolution_m, o, o, data)

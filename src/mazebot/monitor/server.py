@@ -136,9 +136,8 @@ class BackgroundServer:
             self._sock.close()
 
 
-def serve_foreground(app: Starlette, host: str, port: int) -> None:
-    """Serve until Ctrl-C (uvicorn handles the signal and shuts down gracefully)."""
-    sock = bind_socket(host, port)
+def serve_foreground(app: Starlette, sock: socket.socket) -> None:
+    """Serve on a socket from `bind_socket` until Ctrl-C (uvicorn shuts down gracefully)."""
     server = uvicorn.Server(_config(app))
     try:
         server.run(sockets=[sock])

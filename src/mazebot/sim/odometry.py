@@ -2,44 +2,47 @@
 
 The true motion of the base comes from the wheels' true travel; the encoders report the
 commanded travel with Gaussian noise, so a wheel whose true scale is not 1 (`right_wheel_scale`)
-makes the robot veer while odometry believes it drives straight — the report's §4.3. The gyro
-integrates the true yaw rate plus white noise and a slow constant bias. Nothing here reads a
-clock: each update is given its time step.
+makes the robot veer while odometry believes it drives straight — the report's §4.3. Wheels
+that spin against an obstacle still count travel, as real encoders do. The gyro integrates the
+true yaw rate plus white noise and a slow constant bias. Noise arrives as standard-normal draws
+from the caller's generator, so the compiled kernel stays deterministic.
 """
 
 from __future__ import annotations
 
 import math
 
-import numpy as np
+import numba
 
 from mazebot.config import OdometryConfig
-from mazebot.msgs import Pose2D, wrap_angle
 
 
-class OdometryModel:
-    def __init__(self, config: OdometryConfig, rng: np.random.Generator) -> None:
-        self.config = config
-        self.rng = rng
-        self.pose = Pose2D()
+@numba.njit(cache=True)
+def odometry_increment(
+    ox: float,
+    oy: float,
+    oyaw: float,
+    left_m: float,
+    right_m: float,
+    true_dyaw_rad: float,
+    dt_s: float,
+    noise_frac: float,
+    drift_radps: float,
+    gyro_noise_radps: float,
+    z_left: float,
+    z_right: float,
+    z_gyro: float,
+) -> tuple[float, float, float]:  # pragma: no cover - compiled
+    """One odometry step from measured wheel travel and the true yaw change."""  # fmt: skip
+    left_m += z_left * (noise_frac * abs(left_m) + 1e-12)
+    right_m += z_right * (noise_frac * abs(right_m) + 1e-12)
+    ds = 0.5 * (left_m + right_m)
+    gyro = true_dyaw_rad + drift_radps * dt_s + z_gyro * gyro_noise_radps * math.sqrt(dt_s)
+    mid = oyaw + 0.5 * gyro
+    yaw = oyaw + gyro
+    yaw = (yaw + math.pi) % (2.0 * math.pi) - math.pi
+    return ox + ds * math.cos(mid), oy + ds * math.sin(mid), yaw
 
-    def reset(self) -> None:
-        self.pose = Pose2D()
 
-    def update(self, left_m: float, right_m: float, true_dyaw_rad: float, dt_s: float) -> Pose2D:
-        """Fold in one step: encoder wheel travel (as measured) and the true yaw change."""
-        c = self.config
-        if c.encoder_noise_frac > 0:
-            left_m += self.rng.normal(0.0, c.encoder_noise_frac * abs(left_m) + 1e-9)
-            right_m += self.rng.normal(0.0, c.encoder_noise_frac * abs(right_m) + 1e-9)
-        ds = 0.5 * (left_m + right_m)
-        gyro_dyaw = true_dyaw_rad + c.gyro_drift_radps * dt_s
-        if c.gyro_noise_radps > 0:
-            gyro_dyaw += self.rng.normal(0.0, c.gyro_noise_radps * math.sqrt(dt_s))
-        mid = self.pose.yaw_rad + 0.5 * gyro_dyaw
-        self.pose = Pose2D(
-            self.pose.x_m + ds * math.cos(mid),
-            self.pose.y_m + ds * math.sin(mid),
-            wrap_angle(self.pose.yaw_rad + gyro_dyaw),
-        )
-        return self.pose
+def odometry_params(c: OdometryConfig) -> tuple[float, float, float]:
+    return c.encoder_noise_frac, c.gyro_drift_radps, c.gyro_noise_radps

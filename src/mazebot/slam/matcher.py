@@ -58,20 +58,32 @@ def evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, pr
         hx = int(math.floor((px - origin) * inv))
         hy = int(math.floor((py - origin) * inv))
         best = 1e18
+        # the 3 × 3 window usually lies in one tile: look the tile up once
+        t0 = _cell(table, cells, gx - 1, gy - 1, tile, side)
+        same = t0 >= 0 and t0 == _cell(table, cells, gx + 1, gy + 1, tile, side)
+        if same:
+            ht0 = _cell(table, cells, hx - 1, hy - 1, tile, side)
+            fsame = ht0 == _cell(table, cells, hx + 1, hy + 1, tile, side)
         for dy in range(-1, 2):
+            cy = gy + dy
             for dx in range(-1, 2):
                 cx = gx + dx
-                cy = gy + dy
-                t = _cell(table, cells, cx, cy, tile, side)
-                if t < 0:
-                    continue
+                if same:
+                    t = t0
+                else:
+                    t = _cell(table, cells, cx, cy, tile, side)
+                    if t < 0:
+                        continue
                 iy = cy % tile
                 ix = cx % tile
                 v = cells[t, iy, ix, 0]
                 h = cells[t, iy, ix, 1]
                 if v <= 0.0 or h <= occ * v:
                     continue
-                ft = _cell(table, cells, hx + dx, hy + dy, tile, side)
+                if same and fsame:
+                    ft = ht0
+                else:
+                    ft = _cell(table, cells, hx + dx, hy + dy, tile, side)
                 if ft >= 0:
                     fiy = (hy + dy) % tile
                     fix = (hx + dx) % tile
@@ -177,13 +189,13 @@ def match_all(
                     ex = (px - prior[p, 0]) / sigma[p, 0]
                     ey = (py - prior[p, 1]) / sigma[p, 1]
                     ea = (pa - prior[p, 2]) / sigma[p, 2]
-                    lw[k] = gain * lk - 0.5 * (ex * ex + ey * ey + ea * ea)
+                    lw[k] = lk - 0.5 * (ex * ex + ey * ey + ea * ea)
                     pts[k, 0], pts[k, 1], pts[k, 2] = px, py, pa
                     k += 1
         m = lw.max()
         w = np.exp(lw - m)
         tot = w.sum()
-        dlogw[p] = m + math.log(tot)
+        dlogw[p] = gain * (m + math.log(tot))
         w /= tot
         mu = np.zeros(3)
         for k in range(27):

@@ -16,22 +16,6 @@ import numba as nb
 from mazebot.slam.tilemap import writable_tile
 
 
-@nb.njit(cache=True, inline="always")
-def _bump(tables, p, gx, gy, tile, side, cells, refc, free, top, hit, ox, oy):  # pragma: no cover
-    tx = gx // tile
-    ty = gy // tile
-    if gx < 0 or gy < 0 or tx >= side or ty >= side:
-        return
-    t = writable_tile(tables, p, ty, tx, cells, refc, free, top)
-    iy = gy - ty * tile
-    ix = gx - tx * tile
-    cells[t, iy, ix, 0] += 1.0
-    if hit:
-        cells[t, iy, ix, 1] += 1.0
-        cells[t, iy, ix, 2] += ox
-        cells[t, iy, ix, 3] += oy
-
-
 @nb.njit(cache=True)
 def integrate(
     tables, cells, refc, free, top, res, origin, tile, poses, mount, bx, by, is_hit
@@ -61,8 +45,27 @@ def integrate(
             err = dx - dy
             x = x0
             y = y0
-            while x != x1 or y != y1:
-                _bump(tables, p, x, y, tile, side, cells, refc, free, top, False, 0.0, 0.0)
+            cur_tx = -1
+            cur_ty = -1
+            t = -1
+            while True:
+                last = x == x1 and y == y1
+                tx = x // tile
+                ty = y // tile
+                if x >= 0 and y >= 0 and tx < side and ty < side:
+                    if tx != cur_tx or ty != cur_ty:
+                        t = writable_tile(tables, p, ty, tx, cells, refc, free, top)
+                        cur_tx = tx
+                        cur_ty = ty
+                    iy = y - ty * tile
+                    ix = x - tx * tile
+                    cells[t, iy, ix, 0] += 1.0
+                    if last and is_hit[b]:
+                        cells[t, iy, ix, 1] += 1.0
+                        cells[t, iy, ix, 2] += ex - (origin + (x + 0.5) * res)
+                        cells[t, iy, ix, 3] += ey - (origin + (y + 0.5) * res)
+                if last:
+                    break
                 e2 = 2 * err
                 if e2 > -dy:
                     err -= dy
@@ -70,9 +73,3 @@ def integrate(
                 if e2 < dx:
                     err += dx
                     y += sy
-            if is_hit[b]:
-                ox = ex - (origin + (x1 + 0.5) * res)
-                oy = ey - (origin + (y1 + 0.5) * res)
-                _bump(tables, p, x1, y1, tile, side, cells, refc, free, top, True, ox, oy)
-            else:
-                _bump(tables, p, x1, y1, tile, side, cells, refc, free, top, False, 0.0, 0.0)

@@ -63,14 +63,24 @@ class TilePool:
         self.free = free
         self.top[0] = top + new_cap - cap
 
-    def bound_tiles(self, xs: np.ndarray, ys: np.ndarray) -> int:
-        """Upper bound on tiles touched by rays inside the boxes of rows of xs/ys (m)."""
+    def bound_tiles(self, xs: np.ndarray, ys: np.ndarray, rows: np.ndarray | None = None) -> int:
+        """Upper bound on the new tiles that rays inside the boxes of rows of xs/ys (m) need:
+        tiles in each box that particle `rows[i]` does not own alone yet."""
         span = self.tile * self.res
-        tx0 = np.floor((xs.min(axis=1) - self.origin_m) / span)
-        tx1 = np.floor((xs.max(axis=1) - self.origin_m) / span)
-        ty0 = np.floor((ys.min(axis=1) - self.origin_m) / span)
-        ty1 = np.floor((ys.max(axis=1) - self.origin_m) / span)
-        return int(((tx1 - tx0 + 1) * (ty1 - ty0 + 1)).sum())
+        side = self.tiles_per_side
+        box = np.stack(
+            [
+                np.floor((xs.min(axis=1) - self.origin_m) / span),
+                np.floor((xs.max(axis=1) - self.origin_m) / span),
+                np.floor((ys.min(axis=1) - self.origin_m) / span),
+                np.floor((ys.max(axis=1) - self.origin_m) / span),
+            ],
+            axis=1,
+        )
+        box = np.clip(box, 0, side - 1).astype(np.int64)
+        if rows is None:
+            rows = np.arange(len(xs))
+        return int(_count_unowned(self.tables, self.refc, rows.astype(np.int64), box))
 
     def resample(self, parents: np.ndarray) -> None:
         """New particle i takes a copy of old particle parents[i]'s table (tiles shared)."""
@@ -80,6 +90,19 @@ class TilePool:
     def share_from(self, src: int) -> None:
         """Every particle takes particle `src`'s table (used once, after the first scan)."""
         self.resample(np.full(self.tables.shape[0], src, dtype=np.int64))
+
+
+@nb.njit(cache=True)
+def _count_unowned(tables, refc, rows, box):  # pragma: no cover - numba
+    n = 0
+    for i in range(rows.shape[0]):
+        p = rows[i]
+        for ty in range(box[i, 2], box[i, 3] + 1):
+            for tx in range(box[i, 0], box[i, 1] + 1):
+                t = tables[p, ty, tx]
+                if t < 0 or refc[t] > 1:
+                    n += 1
+    return n
 
 
 @nb.njit(cache=True)

@@ -103,22 +103,28 @@ def start_components(raster: CSpaceRaster, labels: np.ndarray, start: Pose2D, cl
     return {int(v) for v in np.unique(sub[near & (sub > 0)])}
 
 
-def reachable_mask(world: World, start: Pose2D | None = None, *, cell_m: float = CELL_M, clearance_m: float = CLEARANCE_M) -> np.ndarray:
-    """Free cells (robot disc + margin fits) connected to the start (default: the world's start)."""
+def _reachable(world: World, start: Pose2D | None, cell_m: float, clearance_m: float) -> tuple[np.ndarray, np.ndarray]:
     start = start if start is not None else world.start
     if start is None:
-        raise ValueError("reachable_mask needs a start pose")
-    raster = clearance_raster(world, cell_m)
-    labels, _ = label_free(raster.free(clearance_m))
-    keep = sorted(start_components(raster, labels, start, clearance_m))
-    return np.isin(labels, keep) if keep else np.zeros(labels.shape, dtype=bool)
-
-
-def unreachable_free_cells(world: World, start: Pose2D | None = None, *, cell_m: float = CELL_M, clearance_m: float = CLEARANCE_M) -> int:
-    """How many cells fit the robot disc (plus margin) but are not connected to the start."""
-    start = start if start is not None else world.start
-    if start is None:
-        raise ValueError("unreachable_free_cells needs a start pose")
+        raise ValueError("a start pose is needed (the world has none)")
     raster = clearance_raster(world, cell_m)
     free = raster.free(clearance_m)
-    return int(free.sum() - reachable_mask(world, start, cell_m=cell_m, clearance_m=clearance_m).sum())
+    labels, _ = label_free(free)
+    keep = sorted(start_components(raster, labels, start, clearance_m))
+    reach = np.isin(labels, keep) if keep else np.zeros(labels.shape, dtype=bool)
+    return free, reach
+
+
+def reachable_mask(
+    world: World, start: Pose2D | None = None, *, cell_m: float = CELL_M, clearance_m: float = CLEARANCE_M
+) -> np.ndarray:
+    """Free cells (robot disc + margin fits) connected to the start (default: the world's start)."""
+    return _reachable(world, start, cell_m, clearance_m)[1]
+
+
+def unreachable_free_cells(
+    world: World, start: Pose2D | None = None, *, cell_m: float = CELL_M, clearance_m: float = CLEARANCE_M
+) -> int:
+    """How many cells fit the robot disc (plus margin) but are not connected to the start."""
+    free, reach = _reachable(world, start, cell_m, clearance_m)
+    return int(free.sum() - reach.sum())

@@ -117,10 +117,11 @@ def _number(source: str, key: str, value: Any, *, positive: bool = False) -> flo
 def world_from_dict(data: Any, source: str) -> World:
     """Build and validate a `World` from a parsed version-1 document; `source` names the file."""
     top = _mapping(source, "(top level)", data, "a world file is a mapping with 'version: 1' and 'arena'")
+    if "version" in top:
+        version = top["version"]
+        if isinstance(version, bool) or version != WORLD_VERSION:
+            raise _fail(source, "version", f"unsupported version {version!r}", f"supported: {WORLD_VERSION}")
     _check_keys(source, "", top, _TOP_REQUIRED, _TOP_OPTIONAL)
-    version = top["version"]
-    if isinstance(version, bool) or version != WORLD_VERSION:
-        raise _fail(source, "version", f"unsupported version {version!r}", f"supported: {WORLD_VERSION}")
     name = top.get("name", Path(source).stem or "maze")
     if not isinstance(name, str) or not name:
         raise _fail(source, "name", f"expected a non-empty string, got {_type_name(name)}", "give a name such as 'my-maze'")
@@ -253,9 +254,15 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
 
 
 def save_world(world: World, path: str | os.PathLike[str]) -> None:
-    """Write `world` as a version-1 YAML file, atomically."""
+    """Write `world` as a version-1 YAML file, atomically.
+
+    The text is validated as `load_world` would before anything is written, so an invalid world
+    (an obstacle outside the arena, a start in an obstacle) raises `WorldError` and writes nothing.
+    """
+    text = world_to_text(world)
+    world_from_dict(yaml.safe_load(text), str(path))
     try:
-        atomic_write_bytes(path, world_to_text(world).encode("utf-8"))
+        atomic_write_bytes(path, text.encode("utf-8"))
     except OSError as err:
         raise WorldError(f"{path}: cannot write the world file ({err.strerror or err}); choose a writable path") from None
 

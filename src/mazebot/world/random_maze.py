@@ -255,8 +255,36 @@ def _add(raster: CSpaceRaster, ob: Obstacle) -> CSpaceRaster:
     return CSpaceRaster(raster.cell_m, raster.xs_m, raster.ys_m, clearance)
 
 
-def _pick_start(rng: np.random.Generator, raster: CSpaceRaster) -> Pose2D | None:
-    rows, cols = np.nonzero(raster.clearance_m >= START_CLEARANCE_M)
+def random_start(world: World, rng: np.random.Generator) -> Pose2D | None:
+    """A random collision-free start for any world, in its largest free region; None if no room.
+
+    Drawn like the generator's starts: a cell with `START_CLEARANCE_M` of room (or, when a world
+    has none, the robot disc plus margin), a jitter within the cell, a random heading.
+    """
+    raster = clearance_raster(world)
+    for clearance in (START_CLEARANCE_M, CLEARANCE_M):
+        labels, n = label_free(raster.free(clearance))
+        if n == 0:
+            continue
+        sizes = np.bincount(labels.ravel())[1:]
+        region = labels == int(np.argmax(sizes)) + 1
+        start = _pick_start(rng, raster, region, clearance)
+        if start is not None and start_fits(world, start):
+            return start
+    return None
+
+
+def _pick_start(
+    rng: np.random.Generator,
+    raster: CSpaceRaster,
+    region: np.ndarray | None = None,
+    clearance_m: float = START_CLEARANCE_M,
+) -> Pose2D | None:
+    """A start in a cell with `clearance_m` of room (within `region` when given)."""
+    ok = raster.clearance_m >= clearance_m
+    if region is not None:
+        ok &= region
+    rows, cols = np.nonzero(ok)
     if len(rows) == 0:
         return None
     for _ in range(10):
@@ -265,6 +293,6 @@ def _pick_start(rng: np.random.Generator, raster: CSpaceRaster) -> Pose2D | None
         x = _r3(raster.xs_m[cols[i]] + rng.uniform(-half, half))
         y = _r3(raster.ys_m[rows[i]] + rng.uniform(-half, half))
         yaw_deg = round(float(rng.uniform(-180.0, 180.0)), 1)
-        if raster.clearance_m[raster.cell_of(x, y)] >= START_CLEARANCE_M:
+        if ok[raster.cell_of(x, y)]:
             return pose_from_deg(x, y, yaw_deg)
     return None

@@ -1,0 +1,38 @@
+"""Helpers for the dashboard tests: raw HTTP requests and reading records from a WebSocket."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import socket
+import time
+from collections.abc import Callable
+from typing import Any
+
+
+def raw_get(port: int, target: str, host: str = "127.0.0.1") -> tuple[int, bytes]:
+    """Send `GET target` byte for byte (no client-side normalisation of `..` or `%2e`)."""
+    with socket.create_connection((host, port), timeout=5) as s:
+        s.sendall(f"GET {target} HTTP/1.1\r\nHost: {host}:{port}\r\nConnection: close\r\n\r\n".encode())
+        data = b""
+        while chunk := s.recv(65536):
+            data += chunk
+    head, _, body = data.partition(b"\r\n\r\n")
+    status = int(head.split(b" ", 2)[1]) if head.startswith(b"HTTP/") else 0
+    return status, body
+
+
+async def collect(
+    ws: Any, until: Callable[[dict[str, Any]], bool], timeout_s: float = 10.0
+) -> list[dict[str, Any]]:
+    """Read records from a websocket until `until(record)` holds (inclusive)."""
+    out: list[dict[str, Any]] = []
+    deadline = time.monotonic() + timeout_s
+    while True:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            raise AssertionError(f"timed out; got types {[r['type'] for r in out][-20:]}")
+        rec = json.loads(await asyncio.wait_for(ws.recv(), left))
+        out.append(rec)
+        if until(rec):
+            return out
