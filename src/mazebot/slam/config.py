@@ -16,7 +16,9 @@ class SlamConfig(BaseModel):
 
     particles: int = Field(30, ge=1, le=1000, description="number of particles")
     resolution_m: float = Field(0.05, gt=0, description="map cell size, m")
-    tile_cells: int = Field(32, ge=4, le=256, description="side of a copy-on-write map tile, cells")
+    tile_cells: Literal[8, 16, 32, 64, 128] = Field(
+        32, description="side of a copy-on-write map tile (a power of two), cells"
+    )
     map_extent_m: float = Field(
         204.8, gt=0, description="side of the square the maps may cover, centred on the start, m"
     )

@@ -23,11 +23,11 @@ import numpy as np
 
 
 @nb.njit(cache=True, inline="always")
-def _cell(table, cells, gx, gy, tile, side):  # pragma: no cover - numba
+def _cell(table, cells, gx, gy, shift, side):  # pragma: no cover - numba
     if gx < 0 or gy < 0:
         return -1
-    tx = gx // tile
-    ty = gy // tile
+    tx = gx >> shift
+    ty = gy >> shift
     if tx >= side or ty >= side:
         return -1
     return table[ty, tx]
@@ -38,6 +38,10 @@ def evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, pr
     """(score, log-likelihood, matched beams) of one pose; prm = occ, σ_s², σ_l², null_lik."""
     occ, s2s, s2l, null_lik = prm[0], prm[1], prm[2], prm[3]
     side = table.shape[0]
+    shift = 0
+    while (1 << shift) < tile:
+        shift += 1
+    mask = tile - 1
     c = math.cos(a)
     s = math.sin(a)
     lx = x + c * mount[0] - s * mount[1]
@@ -59,11 +63,11 @@ def evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, pr
         hy = int(math.floor((py - origin) * inv))
         best = 1e18
         # the 3 × 3 window usually lies in one tile: look the tile up once
-        t0 = _cell(table, cells, gx - 1, gy - 1, tile, side)
-        same = t0 >= 0 and t0 == _cell(table, cells, gx + 1, gy + 1, tile, side)
+        t0 = _cell(table, cells, gx - 1, gy - 1, shift, side)
+        same = t0 >= 0 and t0 == _cell(table, cells, gx + 1, gy + 1, shift, side)
         if same:
-            ht0 = _cell(table, cells, hx - 1, hy - 1, tile, side)
-            fsame = ht0 == _cell(table, cells, hx + 1, hy + 1, tile, side)
+            ht0 = _cell(table, cells, hx - 1, hy - 1, shift, side)
+            fsame = ht0 == _cell(table, cells, hx + 1, hy + 1, shift, side)
         for dy in range(-1, 2):
             cy = gy + dy
             for dx in range(-1, 2):
@@ -71,11 +75,11 @@ def evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, pr
                 if same:
                     t = t0
                 else:
-                    t = _cell(table, cells, cx, cy, tile, side)
+                    t = _cell(table, cells, cx, cy, shift, side)
                     if t < 0:
                         continue
-                iy = cy % tile
-                ix = cx % tile
+                iy = cy & mask
+                ix = cx & mask
                 v = cells[t, iy, ix, 0]
                 h = cells[t, iy, ix, 1]
                 if v <= 0.0 or h <= occ * v:
@@ -83,10 +87,10 @@ def evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, pr
                 if same and fsame:
                     ft = ht0
                 else:
-                    ft = _cell(table, cells, hx + dx, hy + dy, tile, side)
+                    ft = _cell(table, cells, hx + dx, hy + dy, shift, side)
                 if ft >= 0:
-                    fiy = (hy + dy) % tile
-                    fix = (hx + dx) % tile
+                    fiy = (hy + dy) & mask
+                    fix = (hx + dx) & mask
                     fv = cells[ft, fiy, fix, 0]
                     if fv > 0.0 and cells[ft, fiy, fix, 1] > occ * fv:
                         continue

@@ -23,6 +23,9 @@ def integrate(
     """Integrate one scan into every particle p's map at base pose poses[p] = (x, y, yaw)."""
     side = tables.shape[1]
     inv = 1.0 / res
+    shift = 0
+    while (1 << shift) < tile:
+        shift += 1
     for p in range(poses.shape[0]):
         c = math.cos(poses[p, 2])
         s = math.sin(poses[p, 2])
@@ -50,15 +53,15 @@ def integrate(
             t = -1
             while True:
                 last = x == x1 and y == y1
-                tx = x // tile
-                ty = y // tile
+                tx = x >> shift
+                ty = y >> shift
                 if x >= 0 and y >= 0 and tx < side and ty < side:
                     if tx != cur_tx or ty != cur_ty:
                         t = writable_tile(tables, p, ty, tx, cells, refc, free, top)
                         cur_tx = tx
                         cur_ty = ty
-                    iy = y - ty * tile
-                    ix = x - tx * tile
+                    iy = y - (ty << shift)
+                    ix = x - (tx << shift)
                     cells[t, iy, ix, 0] += 1.0
                     if last and is_hit[b]:
                         cells[t, iy, ix, 1] += 1.0
