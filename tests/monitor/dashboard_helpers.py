@@ -36,3 +36,26 @@ async def collect(
         out.append(rec)
         if until(rec):
             return out
+
+
+def stalled_ws_client(port: int, host: str = "127.0.0.1") -> socket.socket:
+    """A WebSocket client that completes the handshake and then never reads again (a tiny
+    receive buffer, so the server's writes back up at once)."""
+    s = socket.socket()
+    s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 2048)
+    s.connect((host, port))
+    s.sendall(
+        (
+            f"GET /ws HTTP/1.1\r\nHost: {host}:{port}\r\nUpgrade: websocket\r\n"
+            "Connection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+            "Sec-WebSocket-Version: 13\r\n\r\n"
+        ).encode()
+    )
+    head = b""
+    while b"\r\n\r\n" not in head:
+        chunk = s.recv(1)
+        if not chunk:
+            raise AssertionError("the server closed the stalled client's handshake")
+        head += chunk
+    assert head.startswith(b"HTTP/1.1 101"), head[:80]
+    return s

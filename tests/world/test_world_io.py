@@ -9,7 +9,14 @@ import pytest
 
 from mazebot.errors import WorldError
 from mazebot.msgs import Pose2D
-from mazebot.world.io import load_world, pose_from_deg, save_world, world_from_dict, world_to_text, yaw_to_deg
+from mazebot.world.io import (
+    load_world,
+    pose_from_deg,
+    save_world,
+    world_from_dict,
+    world_to_text,
+    yaw_to_deg,
+)
 from mazebot.world.model import Box, Cylinder, World
 
 GOOD = """\
@@ -100,7 +107,9 @@ def test_save_to_missing_directory_is_one_line_error(tmp_path: Path) -> None:
 
 def test_save_refuses_an_invalid_world(tmp_path: Path) -> None:
     bad = World(2.0, 2.0, (Cylinder(1.95, 1.0, 0.2),))
-    with pytest.raises(WorldError, match=r"obstacles\[0\]: cylinder reaches 0.150 m outside the arena"):
+    with pytest.raises(
+        WorldError, match=r"obstacles\[0\]: cylinder reaches 0.150 m outside the arena"
+    ):
         save_world(bad, tmp_path / "bad.yaml")
     assert not any(tmp_path.iterdir())
 
@@ -121,7 +130,10 @@ def test_missing_top_key(tmp_path: Path) -> None:
 
 
 def test_missing_obstacle_key(tmp_path: Path) -> None:
-    msg = error_of(tmp_path, "version: 1\narena: {width: 4, height: 4}\nobstacles:\n  - {type: box, x: 1, y: 1, length: 0.5}\n")
+    msg = error_of(
+        tmp_path,
+        "version: 1\narena: {width: 4, height: 4}\nobstacles:\n  - {type: box, x: 1, y: 1, length: 0.5}\n",
+    )
     assert "obstacles[0].width: missing key" in msg
 
 
@@ -187,7 +199,12 @@ def test_obstacle_outside_arena(tmp_path: Path, old: str, new: str, key: str) ->
 
 
 def test_obstacle_touching_the_wall_is_allowed(tmp_path: Path) -> None:
-    w = load_world(write(tmp_path, GOOD.replace("x: 2.50, y: 2.50, radius: 0.15", "x: 4.72, y: 2.50, radius: 0.15")))
+    w = load_world(
+        write(
+            tmp_path,
+            GOOD.replace("x: 2.50, y: 2.50, radius: 0.15", "x: 4.72, y: 2.50, radius: 0.15"),
+        )
+    )
     assert w.cylinders[0].x_m == 4.72
 
 
@@ -200,7 +217,13 @@ def test_start_overlapping_obstacle(tmp_path: Path) -> None:
 def test_start_overlapping_wall(tmp_path: Path) -> None:
     msg = error_of(tmp_path, GOOD.replace("start: {x: 0.50, y: 0.50", "start: {x: 0.17, y: 0.50"))
     assert ": start: " in msg and "overlaps" in msg
-    ok = load_world(write(tmp_path, GOOD.replace("start: {x: 0.50, y: 0.50", "start: {x: 0.18, y: 0.50"), "ok.yaml"))
+    ok = load_world(
+        write(
+            tmp_path,
+            GOOD.replace("start: {x: 0.50, y: 0.50", "start: {x: 0.18, y: 0.50"),
+            "ok.yaml",
+        )
+    )
     assert ok.start == pose_from_deg(0.18, 0.5, 90)
 
 

@@ -34,27 +34,19 @@ def default_mapper() -> str:
 
 def resolve_world(world_path: Path | None, seed: int) -> World:
     """The world to run: a file (its start, or a seeded random start) or a seeded random maze."""
+    from mazebot.errors import WorldError
     from mazebot.world.io import load_world
-    from mazebot.world.random_maze import random_world
+    from mazebot.world.random_maze import random_start, random_world
 
     if world_path is None:
         return random_world(seed)
     world = load_world(world_path)
     if world.start is None:
-        world = world.with_start(random_start(world, np.random.default_rng(seed)))
+        start = random_start(world, np.random.default_rng(seed))
+        if start is None:
+            raise WorldError(f"{world_path}: no free place for the robot; add 'start:' to it")
+        world = world.with_start(start)
     return world
-
-
-def random_start(world: World, rng: np.random.Generator):
-    """A collision-free start pose (robot disc + margin) with a random heading."""
-    from mazebot.errors import WorldError
-    from mazebot.world.cspace import clearance_raster
-    from mazebot.world.random_maze import _pick_start
-
-    pose = _pick_start(rng, clearance_raster(world))
-    if pose is None:
-        raise WorldError(f"{world.name}: no free place for the robot; add 'start:' to the world")
-    return pose
 
 
 def build_spec(

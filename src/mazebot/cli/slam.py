@@ -1,9 +1,139 @@
-"""`mazebot slam` (stub; its owner fills it in)."""
+"""`mazebot slam FILE`: SLAM over a recorded log (ROS 1 bag or CARMEN log).
+
+A thin adapter: reads the log (`mazebot.record`), runs `mazebot.slam.offline.run_log` with a
+progress bar, and writes DIR/map.pgm, map.yaml, map.png, poses.txt (``stamp x y yaw`` per scan,
+map frame) and slam.json (settings, wall time, peak memory, warnings, relation error), each
+atomically. With --relations it prints the relative-pose error of Kümmerle et al. 2009.
+Every bad input is a MazebotError: one line on stderr, exit code 2.
+"""
 
 from __future__ import annotations
 
+import io
+import json
+import resource
+import time
+from pathlib import Path
+
+import numpy as np
 import typer
+
+from mazebot.errors import BagError, ConfigError
+
+ROS_BAG_MAGIC = b"#ROSBAG V2.0"
+
+
+def read_log(path: Path, scan_topic: str, odom_topic: str):  # -> RecordedLog
+    """Read a ROS 1 bag or a CARMEN log, told apart by their first bytes."""
+    from mazebot.record.bag import read_bag
+    from mazebot.record.carmen import read_carmen
+
+    try:
+        with path.open("rb") as fh:
+            head = fh.read(len(ROS_BAG_MAGIC))
+    except OSError as err:
+        raise BagError(f"{path}: cannot open ({err.strerror}); pass a ROS 1 bag or a CARMEN log") from None
+    if head == ROS_BAG_MAGIC or path.suffix == ".bag":
+        return read_bag(path, scan_topic, odom_topic)
+    return read_carmen(path)
+
+
+def _png(grid) -> bytes:  # noqa: ANN001
+    from PIL import Image
+
+    g = grid.data[::-1]
+    img = np.full(g.shape, 205, dtype=np.uint8)
+    img[g == 0] = 254
+    img[g == 100] = 0
+    buf = io.BytesIO()
+    Image.fromarray(img).save(buf, format="PNG")
+    return buf.getvalue()
+
+
+def slam_cmd(
+    file: Path = typer.Argument(..., help="ROS 1 bag (/scan + /odom) or CARMEN log."),
+    out: Path = typer.Option(Path("slam-out"), "--out", help="Output directory."),
+    relations: Path | None = typer.Option(None, "--relations", help="Kümmerle relations file."),
+    particles: int | None = typer.Option(None, "--particles", min=1, help="Particles (default: config)."),
+    scan_topic: str = typer.Option("/scan", "--scan-topic", help="LaserScan topic of the bag."),
+    odom_topic: str = typer.Option("/odom", "--odom-topic", help="Odometry topic of the bag."),
+    config: Path | None = typer.Option(None, "--config", help="YAML config (section 'slam:')."),
+    seed: int = typer.Option(1, "--seed", help="Seed of the filter's random draws."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
+) -> None:
+    """Map a recorded log with mazebot's particle-filter SLAM."""
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+    from mazebot.atomic import atomic_write_bytes, atomic_write_text
+    from mazebot.config import load_config
+    from mazebot.msgs import Pose2D
+    from mazebot.record.mapfile import write_map
+    from mazebot.slam.offline import run_log
+    from mazebot.slam.relations import load_relations, relation_error
+
+    t0 = time.perf_counter()
+    cfg = load_config(config)
+    slam_cfg = cfg.slam if particles is None else cfg.slam.model_copy(update={"particles": particles})
+    rel = load_relations(relations) if relations is not None else None
+    log = read_log(file, scan_topic, odom_topic)
+    console = Console(stderr=True)
+    for w in log.warnings:
+        console.print(f"mazebot: warning: {w}", markup=False, highlight=False)
+    mount = log.laser_pose or Pose2D(cfg.laser.mount_x_m, 0.0, 0.0)
+    progress = Progress(
+        TextColumn("[bold]slam[/] {task.fields[name]}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("scans · {task.fields[steps]} updates · {task.fields[res]} resamples · {task.fields[mb]} MB"),
+        TimeElapsedColumn(),
+        TimeRemainingColumn(),
+        console=console,
+        disable=quiet,
+    )
+    with progress:
+        task = progress.add_task("slam", total=len(log.scans), name=file.name, steps=0, res=0, mb=0)
+
+        def tick(done: int, total: int, pf) -> None:  # noqa: ANN001
+            progress.update(task, completed=done, steps=pf.steps, res=pf.resamples, mb=pf.pool.nbytes >> 20)
+
+        result = run_log(log, slam_cfg, np.random.default_rng(seed), mount, progress=tick)
+    wall_s = time.perf_counter() - t0
+    for w in result.warnings[len(log.warnings) :]:
+        console.print(f"mazebot: warning: {w}", markup=False, highlight=False)
+    err = relation_error(rel, result.stamps_s, result.poses) if rel is not None else None
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise ConfigError(f"{out}: --out: cannot create the directory ({e.strerror}); pick another") from None
+    write_map(result.grid, out)
+    atomic_write_bytes(out / "map.png", _png(result.grid))
+    lines = [f"{t:.6f} {x:.4f} {y:.4f} {a:.5f}" for t, (x, y, a) in zip(result.stamps_s, result.poses, strict=True)]
+    atomic_write_text(out / "poses.txt", "\n".join(lines) + "\n")
+    report = {
+        "input": str(file),
+        "scans": len(result.stamps_s),
+        "processed_scans": int(result.processed.sum()),
+        "resamples": result.resamples,
+        "seed": seed,
+        "laser_mount": [mount.x_m, mount.y_m, mount.yaw_rad],
+        "settings": slam_cfg.model_dump(mode="json", by_alias=True),
+        "wall_time_s": round(wall_s, 2),
+        "peak_memory_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1),
+        "map_tiles": result.tiles,
+        "warnings": list(result.warnings),
+    }
+    if err is not None:
+        report["relations"] = {"file": str(relations), **{k: getattr(err, k) for k in err.__slots__}}
+    atomic_write_text(out / "slam.json", json.dumps(report, indent=2) + "\n")
+    typer.echo(
+        f"wrote {out}/map.pgm, map.yaml, map.png, poses.txt, slam.json: {len(result.stamps_s)} scans, "
+        f"{report['processed_scans']} updates, {wall_s:.1f} s, peak {report['peak_memory_mb']:.0f} MB"
+    )
+    if err is not None:
+        typer.echo(f"relative-pose error: {err.line()}")
 
 
 def register(app: typer.Typer) -> None:
-    """Add the `slam` command(s) to the top-level app."""
+    """Add the `slam` command to the top-level app."""
+    app.command("slam")(slam_cmd)

@@ -25,12 +25,16 @@ world_app = typer.Typer(
 
 def _yaml_output(path: Path) -> Path:
     if path.suffix.lower() in SDF_SUFFIXES:
-        raise WorldError(f"{path}: -o: world files are written as YAML version 1; give a .yaml name")
+        raise WorldError(
+            f"{path}: -o: world files are written as YAML version 1; give a .yaml name"
+        )
     return path
 
 
 def _summary(world: World) -> str:
-    start = "no start" if world.start is None else f"start ({world.start.x_m:g}, {world.start.y_m:g})"
+    start = (
+        "no start" if world.start is None else f"start ({world.start.x_m:g}, {world.start.y_m:g})"
+    )
     return (
         f"{world.name}: {world.width_m:g} x {world.height_m:g} m, {len(world.boxes)} boxes, "
         f"{len(world.cylinders)} cylinders, {start}"
@@ -39,7 +43,9 @@ def _summary(world: World) -> str:
 
 @world_app.command("random")
 def random_cmd(
-    seed: int = typer.Option(..., "--seed", help="Seed of the maze; the same seed gives the same file."),
+    seed: int = typer.Option(
+        ..., "--seed", help="Seed of the maze; the same seed gives the same file."
+    ),
     output: Path = typer.Option(..., "-o", "--output", help="World file to write (YAML)."),
     png: Path | None = typer.Option(None, "--png", help="Also draw the maze into this PNG."),
 ) -> None:

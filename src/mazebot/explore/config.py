@@ -66,12 +66,15 @@ class WallConfig(BaseModel):
     k_dist: float = Field(2.0, ge=0, description="yaw rate per metre of distance error")
     k_bearing: float = Field(1.2, ge=0, description="yaw rate per radian of bearing error")
     max_radps: float = Field(0.9, gt=0, description="yaw-rate limit while following, rad/s")
-    front_stop_m: float = Field(0.6, gt=0, description="centre-to-obstacle ahead: turn left, m")
+    front_stop_m: float = Field(0.55, gt=0, description="corridor length that must be clear, m")
+    side_margin_m: float = Field(0.06, ge=0, description="corridor half-width beyond radius, m")
+    lookahead_s: float = Field(1.0, gt=0, description="heading wanted = yaw rate × this, s")
     lost_m: float = Field(1.0, gt=0, description="no wall on the right within this: lost, m")
     search_radius_m: float = Field(0.6, gt=0, description="arc radius when looking for a wall")
     progress_m: float = Field(0.3, gt=0, description="progress test: move this far…")
     progress_window_s: float = Field(15.0, gt=0, description="…within this long, else escape")
-    escape_s: float = Field(3.0, gt=0, description="escape: turn left then go, s")
+    escape_s: float = Field(4.0, gt=0, description="escape: longest turn towards open space, s")
+    leave_m: float = Field(0.8, gt=0, description="escape: then go straight this far, m")
     loop_s: float = Field(90.0, gt=0, description="back where it was this long ago: leave wall")
 
 

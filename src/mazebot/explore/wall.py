@@ -34,6 +34,8 @@ from mazebot.mapping.grid import OCCUPIED, OccupancyGrid
 from mazebot.msgs import Pose2D, Twist
 
 REACH_M = 1.6  # map window around the robot that the follower looks at
+CANDIDATES = np.radians(np.arange(-90.0, 181.0, 10.0))  # headings tried, robot frame
+ZERO = int(np.argmin(np.abs(CANDIDATES)))
 
 
 def obstacle_points(obs: Observation, grid: OccupancyGrid, reach_m: float) -> np.ndarray:
@@ -86,40 +88,52 @@ class WallFollower:
         self.bump_until_s = -1.0
         self.history: deque[tuple[float, float, float]] = deque()
         self.last_hist_s = -math.inf
-        self.escape_until_s = -1.0
+        self.escape_yaw = 0.0
+        self.leave_from = (0.0, 0.0)
         self.last_escape_s = -math.inf
         self.side_m: float | None = None
         self.bearing_rad: float | None = None
-        self.front_m: float | None = None
+        self.front_free = True
         self.event = ""
 
     # -- perception --------------------------------------------------------------------
-    def _sense(self, obs: Observation, grid: OccupancyGrid) -> tuple[float, float, float, float]:
-        """(front distance, right distance, right bearing, left distance), centre-based."""
+    def _points(self, obs: Observation, grid: OccupancyGrid) -> tuple[np.ndarray, bool]:
         pts = obstacle_points(obs, grid, REACH_M)
         sp, blind = scan_points(obs, self.mount_x_m)
         if len(sp):
             pts = np.vstack((pts, sp)) if len(pts) else sp
-        half = self.radius_m + 0.08
-        front = math.inf
+        return pts, blind
+
+    def _free_headings(self, pts: np.ndarray, blind: bool) -> np.ndarray:
+        """Which of the candidate headings (robot frame) have a clear corridor ahead."""
+        c = self.cfg
+        half = self.radius_m + c.side_margin_m
+        free = np.ones(len(CANDIDATES), dtype=bool)
         if len(pts):
-            ahead = (pts[:, 0] > 0) & (np.abs(pts[:, 1]) < half)
-            if np.any(ahead):
-                front = float(np.min(pts[ahead, 0]))
-        if blind:
-            front = 0.0
+            for k, th in enumerate(CANDIDATES):
+                ct, st = math.cos(th), math.sin(th)
+                x = ct * pts[:, 0] + st * pts[:, 1]
+                y = -st * pts[:, 0] + ct * pts[:, 1]
+                free[k] = not np.any((x > 0.0) & (x < c.front_stop_m) & (np.abs(y) < half))
+        if blind:  # the middle of the view is NaN: closer than the Kinect's minimum
+            free[np.abs(CANDIDATES) < math.radians(20)] = False
+        return free
+
+    @staticmethod
+    def _sides(pts: np.ndarray) -> tuple[float, float, float]:
+        """(right distance, right bearing, left distance), centre-based."""
         d_r, b_r, d_l = math.inf, -math.pi / 2, math.inf
         if len(pts):
             d = np.hypot(pts[:, 0], pts[:, 1])
             ang = np.arctan2(pts[:, 1], pts[:, 0])
-            right = (ang <= -math.radians(30)) & (ang >= -math.radians(150))
+            right = (ang <= -math.radians(20)) & (ang >= -math.radians(150))
             if np.any(right):
                 i = int(np.argmin(np.where(right, d, np.inf)))
                 d_r, b_r = float(d[i]), float(ang[i])
             left = (ang >= math.radians(20)) & (ang <= math.radians(160))
             if np.any(left):
                 d_l = float(np.min(d[left]))
-        return front, d_r, b_r, d_l
+        return d_r, b_r, d_l
 
     # -- bookkeeping -------------------------------------------------------------------
     def _set(self, mode: str, t_s: float, why: str = "") -> None:
@@ -153,9 +167,12 @@ class WallFollower:
         yaw = obs.pose.yaw_rad
         dyaw = 0.0 if self.prev_yaw is None else math.remainder(yaw - self.prev_yaw, 2 * math.pi)
         self.prev_yaw = yaw
-        front, d_r, b_r, d_l = self._sense(obs, grid)
-        self.front_m, self.side_m = _j(front), _j(d_r)
+        pts, blind = self._points(obs, grid)
+        d_r, b_r, d_l = self._sides(pts)
+        free = self._free_headings(pts, blind)
+        self.side_m = _j(d_r)
         self.bearing_rad = b_r if math.isfinite(d_r) else None
+        self.front_free = bool(free[ZERO])
         stalled, looped = self._progress(obs.pose, t_s)
 
         if any(obs.bumpers):
@@ -167,43 +184,89 @@ class WallFollower:
             self._set("turn", t_s)
 
         cooldown = t_s - self.last_escape_s > c.progress_window_s
-        if self.mode != "escape" and cooldown and (stalled or (looped and self.mode == "follow")):
-            self.escape_until_s = t_s + c.escape_s
+        if self.mode not in ("escape", "leave") and cooldown and (
+            stalled or (looped and self.mode == "follow")
+        ):
             self.last_escape_s = t_s
             self.history.clear()
+            self.escape_yaw = yaw + self._longest_heading(pts)
             self._set("escape", t_s, "no progress: escape" if stalled else "loop closed: leave wall")
         if self.mode == "escape":
-            if t_s < self.escape_until_s:
-                return self._out(Twist(0.0, c.turn_radps), "searching")
+            err = math.remainder(self.escape_yaw - yaw, 2 * math.pi)
+            if abs(err) > math.radians(8) and t_s - self.mode_since_s < c.escape_s:
+                return self._out(Twist(0.0, math.copysign(c.turn_radps, err)), "searching")
+            self.leave_from = (obs.pose.x_m, obs.pose.y_m)
+            self._set("leave", t_s, "leaving along the longest free corridor")
+        if self.mode == "leave":
+            moved = math.hypot(obs.pose.x_m - self.leave_from[0], obs.pose.y_m - self.leave_from[1])
+            if free[ZERO] and moved < c.leave_m and t_s - self.mode_since_s < 3 * c.escape_s:
+                return self._out(Twist(c.speed_mps, 0.0), "exploring")
             self._set("seek", t_s)
 
-        clear_to_go = c.front_stop_m + (0.15 if self.mode == "turn" else 0.0)
-        if front < clear_to_go:
-            self._set("turn", t_s, "blocked ahead: turn left")
-            return self._out(Twist(0.0, c.turn_radps), "searching")
-
-        if d_r < c.lost_m:
-            self._set("follow", t_s)
+        # the wanted yaw rate of the mode
+        if d_r < c.lost_m and self.mode not in ("turn", "leave"):
+            self._set("follow", t_s, "wall on the right: follow")
         elif self.mode == "follow":
             self._set("find", t_s, "lost the wall: arc right")
-        elif self.mode == "turn":
-            self._set("seek", t_s)
-
+        v, w = c.speed_mps, 0.0
         if self.mode == "follow":
             w = -c.k_dist * (d_r - c.target_m) + c.k_bearing * (b_r + math.pi / 2)
             if d_l < 0.8 * c.target_m:
                 w -= c.k_dist * (0.8 * c.target_m - d_l)
             w = max(-c.max_radps, min(c.max_radps, w))
             v = c.speed_mps * max(0.3, 1.0 - 0.7 * abs(w) / c.max_radps)
-            return self._out(Twist(v, w), "exploring")
-        if self.mode == "find":
+        elif self.mode == "find":
             self.find_turned_rad += abs(dyaw)
             if self.find_turned_rad > 2 * math.pi:
                 self._set("seek", t_s, "no wall around: seek")
             else:
                 v = 0.5 * c.speed_mps
-                return self._out(Twist(v, -v / c.search_radius_m), "searching")
-        return self._out(Twist(c.speed_mps, 0.0), "exploring")
+                w = -v / c.search_radius_m
+        # keep to headings with a clear corridor; a blocked front turns left in place until
+        # a longer corridor is clear (hysteresis), as the right-hand rule says
+        if self.mode == "turn" and not self._corridor_free(pts, blind, c.front_stop_m + 0.15):
+            return self._out(Twist(0.0, c.turn_radps), "searching")
+        if not free[ZERO]:
+            self._set("turn", t_s, "blocked ahead: turn left")
+            return self._out(Twist(0.0, c.turn_radps), "searching")
+        if self.mode == "turn":
+            self._set("follow" if d_r < c.lost_m else "find", t_s)
+        want = max(-math.pi / 2, min(math.pi / 2, w * c.lookahead_s))
+        k_want = int(np.argmin(np.abs(CANDIDATES - want)))
+        status: Status = "exploring" if self.mode != "find" else "searching"
+        if free[k_want]:
+            return self._out(Twist(v, w), status)
+        # the wanted heading is blocked: steer to the free heading nearest to it on the way
+        lo, hi = sorted((ZERO, k_want))
+        ok = [k for k in range(lo, hi + 1) if free[k]]
+        k = min(ok, key=lambda k: abs(CANDIDATES[k] - want))
+        th = float(CANDIDATES[k])
+        return self._out(Twist(0.5 * v, th / c.lookahead_s), status)
+
+    def _longest_heading(self, pts: np.ndarray) -> float:
+        """The heading (robot frame, full circle) with the longest clear corridor."""
+        if len(pts) == 0:
+            return 0.0
+        half = self.radius_m + self.cfg.side_margin_m
+        best, best_len = 0.0, -1.0
+        for th in np.radians(np.arange(-180.0, 180.0, 10.0)):
+            ct, st = math.cos(th), math.sin(th)
+            x = ct * pts[:, 0] + st * pts[:, 1]
+            y = -st * pts[:, 0] + ct * pts[:, 1]
+            inside = (x > 0.0) & (np.abs(y) < half)
+            length = float(np.min(x[inside])) if np.any(inside) else REACH_M
+            if length > best_len + 1e-6:
+                best, best_len = float(th), length
+        return best
+
+    def _corridor_free(self, pts: np.ndarray, blind: bool, length_m: float) -> bool:
+        if blind:
+            return False
+        if len(pts) == 0:
+            return True
+        half = self.radius_m + self.cfg.side_margin_m
+        ahead = (pts[:, 0] > 0.0) & (pts[:, 0] < length_m) & (np.abs(pts[:, 1]) < half)
+        return not bool(np.any(ahead))
 
     def _out(self, twist: Twist, status: Status) -> StrategyOutput:
         tele = {
@@ -211,7 +274,7 @@ class WallFollower:
             "side_distance_m": self.side_m,
             "side_bearing_rad": self.bearing_rad,
             "target_m": self.cfg.target_m,
-            "front_m": self.front_m,
+            "front_free": self.front_free,
             "event": self.event,
         }
         return StrategyOutput(twist, status, tele)

@@ -29,10 +29,13 @@ PATH_STEP_M = 0.02  # a path point every 2 cm of travel
 
 
 class _Client:
-    __slots__ = ("dropped", "end_sent", "frame_seq", "map_version", "path_n", "sent", "wake")
+    __slots__ = (
+        "dropped", "end_sent", "frame_seq", "header_sent", "map_version", "path_n", "sent", "wake"
+    )  # fmt: skip
 
     def __init__(self) -> None:
         self.wake = asyncio.Event()
+        self.header_sent = False
         self.map_version: int | None = None
         self.path_n = 0
         self.frame_seq = 0
@@ -62,7 +65,6 @@ class LiveServer:
         self._encoder = FrameEncoder()
         self._last_emit = -math.inf
         self._sent_map_version: int | None = None
-        self._sent_scan_stamp: float | None = None
         self._latch = [False, False, False]
         self._pending_path: list[list[float]] = []
         self._last_xy: tuple[float, float] | None = None
@@ -134,13 +136,10 @@ class LiveServer:
         if frame.map_version != self._sent_map_version:
             map_msg = dumps(encode_map(frame.grid, frame.map_version, frame.t_s))
             self._sent_map_version = frame.map_version
-        scan = frame.scan
-        new_scan = scan is not None and scan.stamp_s != self._sent_scan_stamp
-        if new_scan and scan is not None:
-            self._sent_scan_stamp = scan.stamp_s
         latched = (self._latch[0], self._latch[1], self._latch[2])
         self._latch = [False, False, False]
-        frame_msg = dumps(self._encoder.encode(frame, include_scan=new_scan, bumpers=latched))
+        # the latest scan rides with every frame sent, so a client joining late draws it at once
+        frame_msg = dumps(self._encoder.encode(frame, include_scan=True, bumpers=latched))
         path, self._pending_path = self._pending_path, []
         self._server.call_soon(
             self._publish, header, map_msg, frame.map_version, frame_msg, path, False
@@ -196,6 +195,9 @@ class LiveServer:
         while True:
             await client.wake.wait()
             client.wake.clear()
+            if self._header is not None and not client.header_sent:
+                await ws.send_text(self._header)
+                client.header_sent = True
             if self._map_msg is not None and client.map_version != self._map_version:
                 version, msg = self._map_version, self._map_msg
                 await ws.send_text(msg)
@@ -219,8 +221,6 @@ class LiveServer:
         client = _Client()
         hello = {"type": "hello", "mode": "live", "ended": self._ended}
         await ws.send_text(dumps(hello))
-        if self._header is not None:
-            await ws.send_text(self._header)
         client.frame_seq = max(0, self._frame_seq - 1)  # so the latest frame goes out first
         self._clients.add(client)
         client.wake.set()

@@ -16,12 +16,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.patches import Circle, Polygon, Rectangle
 
 from mazebot.atomic import atomic_write_bytes
 from mazebot.mapping.grid import FREE, OCCUPIED
 from mazebot.runner import RunResult
-from mazebot.world.model import Box, World
 
 
 def map_image(data: np.ndarray) -> np.ndarray:
@@ -29,15 +27,6 @@ def map_image(data: np.ndarray) -> np.ndarray:
     img[data == FREE] = 1.0
     img[data == OCCUPIED] = 0.0
     return img
-
-
-def _draw_world(ax, world: World) -> None:
-    ax.add_patch(Rectangle((0, 0), world.width_m, world.height_m, fill=False, lw=2, ec="k"))
-    for ob in world.obstacles:
-        if isinstance(ob, Box):
-            ax.add_patch(Polygon(ob.corners(), closed=True, fc="0.3", ec="k"))
-        else:
-            ax.add_patch(Circle((ob.x_m, ob.y_m), ob.radius_m, fc="0.3", ec="k"))
 
 
 def render_summary(result: RunResult, path: str | Path) -> None:
@@ -69,7 +58,7 @@ def render_summary(result: RunResult, path: str | Path) -> None:
     ax.legend(loc="upper right", fontsize=7)
     ax.set_aspect("equal")
     ax = axes[1]
-    _draw_world(ax, world)
+    draw_world(ax, world, show_start=False)
     ewx = start.x_m + c * tr[:, 7] - s * tr[:, 8]
     ewy = start.y_m + s * tr[:, 7] + c * tr[:, 8]
     ax.plot(tr[:, 1], tr[:, 2], "-", color="tab:green", lw=1, label="true path")

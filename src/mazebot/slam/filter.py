@@ -1,8 +1,8 @@
 """A Rao-Blackwellized particle filter for 2D laser SLAM (GMapping class).
 
 `ParticleFilter.step(odom_pose, scan)` folds one scan in. The first scan builds the initial map
-(shared by all particles) at the map-frame origin: the map frame is the base pose at the first
-scan. Later scans are processed only after `linear_update_m` of travel or `angular_update_rad`
+(shared by all particles) at `initial_pose` (default the map-frame origin: the map frame is then
+the base pose at the first scan). Later scans are processed only after `linear_update_m` of travel or `angular_update_rad`
 of rotation since the last processed one (others return False and change nothing). A processed
 scan: sample each particle's odometry motion (gmapping's srr, srt, str, stt), match the scan
 against the particle's own map (`matcher.match_all`), update the weights with the scan
@@ -41,16 +41,24 @@ def _compose(p: np.ndarray, d: np.ndarray) -> np.ndarray:
 class ParticleFilter:
     """The filter state; not thread-safe, one instance per run."""
 
-    def __init__(self, cfg: SlamConfig, rng: np.random.Generator, mount: Pose2D):
+    def __init__(
+        self,
+        cfg: SlamConfig,
+        rng: np.random.Generator,
+        mount: Pose2D,
+        initial_pose: Pose2D | None = None,
+    ):
         self.cfg = cfg
         self.rng = rng
         self.n = cfg.particles
         self.mount = np.array([mount.x_m, mount.y_m, mount.yaw_rad])
         self.pool = TilePool(self.n, cfg.resolution_m, cfg.tile_cells, cfg.map_extent_m)
-        self.poses = np.zeros((self.n, 3))
+        start = initial_pose or Pose2D()
+        self.poses = np.tile(np.array([start.x_m, start.y_m, start.yaw_rad]), (self.n, 1))
         self.logw = np.zeros(self.n)
         self.path_score = np.zeros(self.n)  # accumulated log weight, inherited on resampling
         self.last_odom: Pose2D | None = None
+        self._start = self.poses[0].copy()
         self.hist_poses: list[np.ndarray] = []
         self.hist_parent: list[np.ndarray] = []
         self.resamples = 0
@@ -184,6 +192,7 @@ class ParticleFilter:
         """The best particle's pose at every processed scan, shape (steps + 1, 3); row 0 = start."""
         j = self.best
         out = np.zeros((len(self.hist_poses) + 1, 3))
+        out[0] = self._start
         for k in range(len(self.hist_poses) - 1, -1, -1):
             i = int(self.hist_parent[k][j])
             out[k + 1] = self.hist_poses[k][i]

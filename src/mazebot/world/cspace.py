@@ -44,7 +44,9 @@ class CSpaceRaster:
         return row, col
 
 
-def cell_centres(width_m: float, height_m: float, cell_m: float = CELL_M) -> tuple[np.ndarray, np.ndarray]:
+def cell_centres(
+    width_m: float, height_m: float, cell_m: float = CELL_M
+) -> tuple[np.ndarray, np.ndarray]:
     """Centres of the cells along x and along y (only centres strictly inside the arena)."""
     xs = (np.arange(int(np.ceil(width_m / cell_m))) + 0.5) * cell_m
     ys = (np.arange(int(np.ceil(height_m / cell_m))) + 0.5) * cell_m
@@ -85,7 +87,9 @@ def label_free(free: np.ndarray) -> tuple[np.ndarray, int]:
     return labels, int(n)
 
 
-def start_components(raster: CSpaceRaster, labels: np.ndarray, start: Pose2D, clearance_m: float) -> set[int]:
+def start_components(
+    raster: CSpaceRaster, labels: np.ndarray, start: Pose2D, clearance_m: float
+) -> set[int]:
     """Labels of the free components the robot reaches from the start.
 
     The start cell's own component when it is free; otherwise every component with a cell within
@@ -103,7 +107,9 @@ def start_components(raster: CSpaceRaster, labels: np.ndarray, start: Pose2D, cl
     return {int(v) for v in np.unique(sub[near & (sub > 0)])}
 
 
-def _reachable(world: World, start: Pose2D | None, cell_m: float, clearance_m: float) -> tuple[np.ndarray, np.ndarray]:
+def _reachable(
+    world: World, start: Pose2D | None, cell_m: float, clearance_m: float
+) -> tuple[np.ndarray, np.ndarray]:
     start = start if start is not None else world.start
     if start is None:
         raise ValueError("a start pose is needed (the world has none)")
@@ -116,14 +122,22 @@ def _reachable(world: World, start: Pose2D | None, cell_m: float, clearance_m: f
 
 
 def reachable_mask(
-    world: World, start: Pose2D | None = None, *, cell_m: float = CELL_M, clearance_m: float = CLEARANCE_M
+    world: World,
+    start: Pose2D | None = None,
+    *,
+    cell_m: float = CELL_M,
+    clearance_m: float = CLEARANCE_M,
 ) -> np.ndarray:
     """Free cells (robot disc + margin fits) connected to the start (default: the world's start)."""
     return _reachable(world, start, cell_m, clearance_m)[1]
 
 
 def unreachable_free_cells(
-    world: World, start: Pose2D | None = None, *, cell_m: float = CELL_M, clearance_m: float = CLEARANCE_M
+    world: World,
+    start: Pose2D | None = None,
+    *,
+    cell_m: float = CELL_M,
+    clearance_m: float = CLEARANCE_M,
 ) -> int:
     """How many cells fit the robot disc (plus margin) but are not connected to the start."""
     free, reach = _reachable(world, start, cell_m, clearance_m)

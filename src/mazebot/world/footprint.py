@@ -19,7 +19,12 @@ def obstacle_bounds(ob: Obstacle) -> tuple[float, float, float, float]:
     """Axis-aligned bounds (x_min, y_min, x_max, y_max) of an obstacle's footprint."""
     if isinstance(ob, Box):
         c = ob.corners()
-        return float(c[:, 0].min()), float(c[:, 1].min()), float(c[:, 0].max()), float(c[:, 1].max())
+        return (
+            float(c[:, 0].min()),
+            float(c[:, 1].min()),
+            float(c[:, 0].max()),
+            float(c[:, 1].max()),
+        )
     r = ob.radius_m
     return ob.x_m - r, ob.y_m - r, ob.x_m + r, ob.y_m + r
 

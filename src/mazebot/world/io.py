@@ -83,7 +83,9 @@ def _check_keys(
             raise _fail(source, f"{where}{key}", f"unknown key{hint}", allowed)
     for key in required:
         if key not in data:
-            raise _fail(source, f"{where}{key}", "missing key", f"required keys: {', '.join(required)}")
+            raise _fail(
+                source, f"{where}{key}", "missing key", f"required keys: {', '.join(required)}"
+            )
 
 
 def _mapping(source: str, key: str, value: Any, what: str) -> Mapping[str, Any]:
@@ -102,7 +104,12 @@ def _type_name(value: Any) -> str:
 
 def _number(source: str, key: str, value: Any, *, positive: bool = False) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise _fail(source, key, f"expected a number, got {_type_name(value)} {value!r}", "give metres or degrees as a number")
+        raise _fail(
+            source,
+            key,
+            f"expected a number, got {_type_name(value)} {value!r}",
+            "give metres or degrees as a number",
+        )
     v = float(value)
     if not math.isfinite(v):
         raise _fail(source, key, f"{value!r} is not finite", "give a finite number")
@@ -116,15 +123,24 @@ def _number(source: str, key: str, value: Any, *, positive: bool = False) -> flo
 
 def world_from_dict(data: Any, source: str) -> World:
     """Build and validate a `World` from a parsed version-1 document; `source` names the file."""
-    top = _mapping(source, "(top level)", data, "a world file is a mapping with 'version: 1' and 'arena'")
+    top = _mapping(
+        source, "(top level)", data, "a world file is a mapping with 'version: 1' and 'arena'"
+    )
     if "version" in top:
         version = top["version"]
         if isinstance(version, bool) or version != WORLD_VERSION:
-            raise _fail(source, "version", f"unsupported version {version!r}", f"supported: {WORLD_VERSION}")
+            raise _fail(
+                source, "version", f"unsupported version {version!r}", f"supported: {WORLD_VERSION}"
+            )
     _check_keys(source, "", top, _TOP_REQUIRED, _TOP_OPTIONAL)
     name = top.get("name", Path(source).stem or "maze")
     if not isinstance(name, str) or not name:
-        raise _fail(source, "name", f"expected a non-empty string, got {_type_name(name)}", "give a name such as 'my-maze'")
+        raise _fail(
+            source,
+            "name",
+            f"expected a non-empty string, got {_type_name(name)}",
+            "give a name such as 'my-maze'",
+        )
     arena = _mapping(source, "arena", top["arena"], "write arena: {width: 4.87, height: 4.87}")
     _check_keys(source, "arena.", arena, _ARENA_KEYS)
     width = _number(source, "arena.width", arena["width"], positive=True)
@@ -133,9 +149,15 @@ def world_from_dict(data: Any, source: str) -> World:
     if raw_obstacles is None:
         raw_obstacles = []
     if not isinstance(raw_obstacles, list):
-        raise _fail(source, "obstacles", f"expected a list, got {_type_name(raw_obstacles)}", "write a list of {type: box, ...} or {type: cylinder, ...}")
+        raise _fail(
+            source,
+            "obstacles",
+            f"expected a list, got {_type_name(raw_obstacles)}",
+            "write a list of {type: box, ...} or {type: cylinder, ...}",
+        )
     obstacles = tuple(
-        _obstacle(source, f"obstacles[{i}]", raw, width, height) for i, raw in enumerate(raw_obstacles)
+        _obstacle(source, f"obstacles[{i}]", raw, width, height)
+        for i, raw in enumerate(raw_obstacles)
     )
     world = World(width, height, obstacles, None, name)
     if top.get("start") is not None:
@@ -152,13 +174,23 @@ def world_from_dict(data: Any, source: str) -> World:
 
 
 def _obstacle(source: str, where: str, raw: Any, width: float, height: float) -> Obstacle:
-    ob = _mapping(source, where, raw, "write {type: box, x, y, length, width, yaw_deg} or {type: cylinder, x, y, radius}")
+    ob = _mapping(
+        source,
+        where,
+        raw,
+        "write {type: box, x, y, length, width, yaw_deg} or {type: cylinder, x, y, radius}",
+    )
     if "type" not in ob:
         raise _fail(source, f"{where}.type", "missing key", "type is 'box' or 'cylinder'")
     kind = ob["type"]
     if kind not in _OBSTACLE_TYPES:
         hint = did_you_mean(str(kind), _OBSTACLE_TYPES)
-        raise _fail(source, f"{where}.type", f"unknown obstacle type {kind!r}{hint}", "type is 'box' or 'cylinder'")
+        raise _fail(
+            source,
+            f"{where}.type",
+            f"unknown obstacle type {kind!r}{hint}",
+            "type is 'box' or 'cylinder'",
+        )
     k = f"{where}."
     result: Obstacle
     if kind == "box":
@@ -233,7 +265,9 @@ def world_to_text(world: World) -> str:
             )
     if world.start is not None:
         s = world.start
-        lines.append(f"start: {{x: {_fmt(s.x_m)}, y: {_fmt(s.y_m)}, yaw_deg: {_fmt(yaw_to_deg(s.yaw_rad))}}}")
+        lines.append(
+            f"start: {{x: {_fmt(s.x_m)}, y: {_fmt(s.y_m)}, yaw_deg: {_fmt(yaw_to_deg(s.yaw_rad))}}}"
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -264,7 +298,9 @@ def save_world(world: World, path: str | os.PathLike[str]) -> None:
     try:
         atomic_write_bytes(path, text.encode("utf-8"))
     except OSError as err:
-        raise WorldError(f"{path}: cannot write the world file ({err.strerror or err}); choose a writable path") from None
+        raise WorldError(
+            f"{path}: cannot write the world file ({err.strerror or err}); choose a writable path"
+        ) from None
 
 
 # ---------------------------------------------------------------- file -> World
@@ -284,9 +320,19 @@ def load_world(path: str | os.PathLike[str]) -> World:
         mark = getattr(err, "problem_mark", None)
         where = f"line {mark.line + 1}" if mark is not None else "(file)"
         problem = getattr(err, "problem", None) or "invalid YAML"
-        raise _fail(source, where, f"not a YAML file ({problem})", "a world file is YAML version 1 or a Gazebo .world file") from None
+        raise _fail(
+            source,
+            where,
+            f"not a YAML file ({problem})",
+            "a world file is YAML version 1 or a Gazebo .world file",
+        ) from None
     if data is None:
-        raise _fail(source, "(file)", "the file is empty", "a world file is a mapping with 'version: 1' and 'arena'")
+        raise _fail(
+            source,
+            "(file)",
+            "the file is empty",
+            "a world file is a mapping with 'version: 1' and 'arena'",
+        )
     if not isinstance(data, Mapping):
         raise _fail(
             source,
@@ -302,8 +348,18 @@ def read_text(source: str) -> str:
     try:
         raw = Path(source).read_bytes()
     except OSError as err:
-        raise _fail(source, "(file)", f"cannot read the file ({err.strerror or err})", "give the path of a readable world file") from None
+        raise _fail(
+            source,
+            "(file)",
+            f"cannot read the file ({err.strerror or err})",
+            "give the path of a readable world file",
+        ) from None
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError:
-        raise _fail(source, "(file)", "not a text file (not UTF-8)", "a world file is YAML version 1 or a Gazebo .world file") from None
+        raise _fail(
+            source,
+            "(file)",
+            "not a text file (not UTF-8)",
+            "a world file is YAML version 1 or a Gazebo .world file",
+        ) from None

@@ -5,8 +5,9 @@
 - every footprint lies inside the arena; the start leaves the robot disc clear of everything;
 - every cell of the configuration-space raster (0.02 m cells) where the robot disc plus a 0.05 m
   margin fits is 4-connected to the start's cell: no unreachable pockets;
-- an obstacle either touches/overlaps another (or a wall) or leaves a gap at least 2 × (robot
-  radius + margin) wide: every opening the robot sees is a corridor it can drive through;
+- a gap between two obstacles, or an obstacle and a wall, is either closed (touching or
+  overlapping; only boxes overlap boxes) or at least 2 × (robot radius + margin) wide, so the
+  openings of the maze are corridors the robot fits through;
 - all numbers are rounded to 3 decimals before the checks, so the world saved to a file is the
   world that was checked; the only randomness is `numpy.random.default_rng(seed)`, so a seed gives
   the same maze on every machine.
@@ -24,6 +25,7 @@ from mazebot.world.cspace import (
     CELL_M,
     CLEARANCE_M,
     CSpaceRaster,
+    clearance_raster,
     label_free,
     unreachable_free_cells,
     wall_clearance,
@@ -64,7 +66,9 @@ def random_world(seed: int, name: str | None = None) -> World:
         world = _try_maze(rng, label)
         if world is not None:
             return world
-    raise RuntimeError(f"random_world({seed}): no valid maze after {_MAZES} draws")  # pragma: no cover
+    raise RuntimeError(
+        f"random_world({seed}): no valid maze after {_MAZES} draws"
+    )  # pragma: no cover
 
 
 def _r3(v: float) -> float:
@@ -78,7 +82,9 @@ def _draw_specs(rng: np.random.Generator) -> list[_Spec]:
     for _ in range(n_box):
         half_l = _r3(rng.uniform(*BOX_LENGTH_M) / 2)
         # thin boards are the common maze wall: skew widths towards the low end
-        half_w = _r3((BOX_WIDTH_M[0] + (BOX_WIDTH_M[1] - BOX_WIDTH_M[0]) * rng.uniform() ** 1.5) / 2)
+        half_w = _r3(
+            (BOX_WIDTH_M[0] + (BOX_WIDTH_M[1] - BOX_WIDTH_M[0]) * rng.uniform() ** 1.5) / 2
+        )
         specs.append(_Spec("box", half_l, half_w))
     for _ in range(n_cyl):
         r = _r3(rng.uniform(*CYLINDER_RADIUS_M))
@@ -125,7 +131,11 @@ def _nudge_inside(ob: Obstacle) -> Obstacle | None:
         dx = 0.001 if bounds[0] < 0 else (-0.001 if bounds[2] > ARENA_M else 0.0)
         dy = 0.001 if bounds[1] < 0 else (-0.001 if bounds[3] > ARENA_M else 0.0)
         x, y = _r3(x + dx), _r3(y + dy)
-        ob = Box(x, y, ob.length_m, ob.width_m, ob.yaw_deg) if isinstance(ob, Box) else Cylinder(x, y, ob.radius_m)
+        ob = (
+            Box(x, y, ob.length_m, ob.width_m, ob.yaw_deg)
+            if isinstance(ob, Box)
+            else Cylinder(x, y, ob.radius_m)
+        )
     return ob if arena_overflow_m(ob, ARENA_M, ARENA_M) <= FOOTPRINT_TOL_M else None
 
 
@@ -135,7 +145,9 @@ def _half_extent(spec: _Spec, yaw_deg: float) -> tuple[float, float]:
     return spec.half_a_m * c + spec.half_b_m * s, spec.half_a_m * s + spec.half_b_m * c
 
 
-def _spread_centre(rng: np.random.Generator, raster: CSpaceRaster, ex: float, ey: float) -> tuple[float, float] | None:
+def _spread_centre(
+    rng: np.random.Generator, raster: CSpaceRaster, ex: float, ey: float
+) -> tuple[float, float] | None:
     """The best of a few uniform centres: the one farthest from what is already there."""
     if 2 * ex >= ARENA_M or 2 * ey >= ARENA_M:
         return None
@@ -171,7 +183,9 @@ def _propose(rng: np.random.Generator, spec: _Spec, raster: CSpaceRaster) -> Obs
         else:
             along = rng.uniform(along_half, ARENA_M - along_half)
         vertical_wall = side < 2
-        yaw = (0.0 if perpendicular else 90.0) if vertical_wall else (90.0 if perpendicular else 0.0)
+        yaw = (
+            (0.0 if perpendicular else 90.0) if vertical_wall else (90.0 if perpendicular else 0.0)
+        )
         offset = normal_half if side in (0, 2) else ARENA_M - normal_half
         x, y = (offset, along) if vertical_wall else (along, offset)
     else:
@@ -221,7 +235,9 @@ def _gaps_ok(ob: Obstacle, placed: list[Obstacle]) -> bool:
     if not placed:
         return True
     gaps = obstacle_distances(World(ARENA_M, ARENA_M, tuple(placed)), px, py).min(axis=1)
-    centre = obstacle_distances(World(ARENA_M, ARENA_M, tuple(placed)), np.array([ob.x_m]), np.array([ob.y_m]))[:, 0]
+    centre = obstacle_distances(
+        World(ARENA_M, ARENA_M, tuple(placed)), np.array([ob.x_m]), np.array([ob.y_m])
+    )[:, 0]
     for other, g, dc in zip(placed, gaps, centre, strict=True):
         if TOUCH_M < g < CORRIDOR_M:
             return False
@@ -234,7 +250,9 @@ def _gaps_ok(ob: Obstacle, placed: list[Obstacle]) -> bool:
 
 
 def _centre_inside(container: Obstacle, ob: Obstacle) -> bool:
-    d = obstacle_distances(World(ARENA_M, ARENA_M, (ob,)), np.array([container.x_m]), np.array([container.y_m]))
+    d = obstacle_distances(
+        World(ARENA_M, ARENA_M, (ob,)), np.array([container.x_m]), np.array([container.y_m])
+    )
     return bool(d[0, 0] <= 0.0)
 
 

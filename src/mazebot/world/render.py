@@ -29,10 +29,20 @@ WALL_COLOUR = "#20252b"
 START_COLOUR = "#d9480f"
 
 
-def draw_world(ax: Axes, world: World, *, show_start: bool = True, obstacle_alpha: float = 1.0) -> None:
+def draw_world(
+    ax: Axes, world: World, *, show_start: bool = True, obstacle_alpha: float = 1.0
+) -> None:
     """Draw the arena walls, the obstacles and (optionally) the start pose onto `ax`."""
     ax.add_patch(
-        Rectangle((0, 0), world.width_m, world.height_m, fill=False, edgecolor=WALL_COLOUR, linewidth=2.5, zorder=3)
+        Rectangle(
+            (0, 0),
+            world.width_m,
+            world.height_m,
+            fill=False,
+            edgecolor=WALL_COLOUR,
+            linewidth=2.5,
+            zorder=3,
+        )
     )
     for ob in world.obstacles:
         if isinstance(ob, Box):
@@ -48,7 +58,14 @@ def draw_world(ax: Axes, world: World, *, show_start: bool = True, obstacle_alph
     if show_start and world.start is not None:
         s = world.start
         ax.add_patch(
-            Circle((s.x_m, s.y_m), ROBOT_RADIUS_M, fill=False, edgecolor=START_COLOUR, linewidth=1.5, zorder=4)
+            Circle(
+                (s.x_m, s.y_m),
+                ROBOT_RADIUS_M,
+                fill=False,
+                edgecolor=START_COLOUR,
+                linewidth=1.5,
+                zorder=4,
+            )
         )
         length = 1.6 * ROBOT_RADIUS_M
         ax.add_patch(
@@ -77,7 +94,9 @@ def world_png(world: World, *, dpi: int = 100) -> bytes:
     fig = Figure(figsize=(6, 6 * max(0.4, min(2.5, world.height_m / world.width_m)) + 0.4), dpi=dpi)
     ax = fig.add_subplot(1, 1, 1)
     draw_world(ax, world)
-    ax.set_title(f"{world.name}  ({world.width_m:g} × {world.height_m:g} m, {len(world.obstacles)} obstacles)")
+    ax.set_title(
+        f"{world.name}  ({world.width_m:g} × {world.height_m:g} m, {len(world.obstacles)} obstacles)"
+    )
     ax.grid(True, linewidth=0.3, alpha=0.5)
     fig.tight_layout()
     buf = io.BytesIO()
@@ -91,4 +110,6 @@ def render_world(world: World, path_png: str | os.PathLike[str], *, dpi: int = 1
     try:
         atomic_write_bytes(path_png, data)
     except OSError as err:
-        raise WorldError(f"{path_png}: cannot write the picture ({err.strerror or err}); choose a writable path") from None
+        raise WorldError(
+            f"{path_png}: cannot write the picture ({err.strerror or err}); choose a writable path"
+        ) from None

@@ -83,7 +83,11 @@ class _Reader:
         except ValueError:
             values = []
         if len(values) != n or not all(math.isfinite(v) for v in values):
-            raise self.fail(where, f"expected {n} numbers, got {' '.join(text)!r}", f"write <{el.tag}> as {n} numbers")
+            raise self.fail(
+                where,
+                f"expected {n} numbers, got {' '.join(text)!r}",
+                f"write <{el.tag}> as {n} numbers",
+            )
         return values
 
     def pose(self, parent: ET.Element, where: str) -> Pose3 | None:
@@ -112,7 +116,9 @@ class _Reader:
         state_pose = self.pose(state, f"<state> {where}") if state is not None else None
         pose = state_pose if state_pose is not None else parent.compose(local)
         if state is not None and state.find("scale") is not None:
-            scale = scale * np.array(self.numbers(state.find("scale"), 3, f"<state> {where} <scale>"))
+            scale = scale * np.array(
+                self.numbers(state.find("scale"), 3, f"<state> {where} <scale>")
+            )
         if not static:
             if self.robot is None and parent_is_world and ROBOT_MODEL.search(name):
                 self.robot = pose
@@ -129,9 +135,13 @@ class _Reader:
                 cwhere = f"{lwhere} collision '{col.get('name', '?')}'"
                 cpose = lpose.compose(self.pose(col, cwhere) or Pose3.identity())
                 self.geometry(col.find("geometry"), cpose, scale, cwhere)
-        nested_states = {s.get("name"): s for s in state.findall("model")} if state is not None else {}
+        nested_states = (
+            {s.get("name"): s for s in state.findall("model")} if state is not None else {}
+        )
         for child in el.findall("model"):
-            self.model(child, pose, nested_states.get(child.get("name")), static, scale, f"{where} ")
+            self.model(
+                child, pose, nested_states.get(child.get("name")), static, scale, f"{where} "
+            )
         self.skipped_includes += len(el.findall("include"))
 
     def geometry(self, geom: ET.Element | None, pose: Pose3, scale: np.ndarray, where: str) -> None:
@@ -145,13 +155,18 @@ class _Reader:
             size = np.array(self.numbers(size_el, 3, f"{where} <box><size>")) * scale
             self.add(_box_footprint(pose, size), where)
         elif cyl is not None:
-            r = self.scalar(cyl, "radius", where) * max(scale[0], scale[1])
-            length = self.scalar(cyl, "length", where) * scale[2]
+            r = self.scalar(cyl, "radius", where) * float(max(scale[0], scale[1]))
+            length = self.scalar(cyl, "length", where) * float(scale[2])
             self.add(_cylinder_footprint(pose, r, length), where)
         elif sph is not None:
             r = self.scalar(sph, "radius", where) * float(scale.max())
             z = float(pose.t_m[2])
-            self.add(Footprint("cylinder", float(pose.t_m[0]), float(pose.t_m[1]), r, r, 0.0, z - r, z + r), where)
+            self.add(
+                Footprint(
+                    "cylinder", float(pose.t_m[0]), float(pose.t_m[1]), r, r, 0.0, z - r, z + r
+                ),
+                where,
+            )
 
     def scalar(self, el: ET.Element, tag: str, where: str) -> float:
         child = el.find(tag)
@@ -161,7 +176,9 @@ class _Reader:
 
     def add(self, fp: Footprint, where: str) -> None:
         if fp.size_a_m <= 0 or fp.size_b_m <= 0:
-            raise self.fail(where, "a collision shape has a non-positive size", "give positive sizes")
+            raise self.fail(
+                where, "a collision shape has a non-positive size", "give positive sizes"
+            )
         if fp.z_max_m - fp.z_min_m < MIN_HEIGHT_M or fp.z_min_m > MAX_BOTTOM_M:
             return
         self.footprints.append(fp)
@@ -176,7 +193,16 @@ def _box_footprint(pose: Pose3, size: np.ndarray) -> Footprint:
     if abs(axes[2, vertical]) > math.cos(math.radians(5.0)):
         i, j = sorted(others, key=lambda k: -size[k])
         yaw = math.atan2(axes[1, i], axes[0, i])
-        return Footprint("box", float(pose.t_m[0]), float(pose.t_m[1]), float(size[i]), float(size[j]), yaw, z - half_z, z + half_z)
+        return Footprint(
+            "box",
+            float(pose.t_m[0]),
+            float(pose.t_m[1]),
+            float(size[i]),
+            float(size[j]),
+            yaw,
+            z - half_z,
+            z + half_z,
+        )
     # tilted: the rectangle around the projected corners, along the most horizontal axis
     k = int(np.argmin(np.abs(axes[2, :])))
     yaw = math.atan2(axes[1, k], axes[0, k])
@@ -187,7 +213,16 @@ def _box_footprint(pose: Pose3, size: np.ndarray) -> Footprint:
     v = -corners[:, 0] * s + corners[:, 1] * c
     cx = float(pose.t_m[0] + c * (u.max() + u.min()) / 2 - s * (v.max() + v.min()) / 2)
     cy = float(pose.t_m[1] + s * (u.max() + u.min()) / 2 + c * (v.max() + v.min()) / 2)
-    return Footprint("box", cx, cy, float(u.max() - u.min()), float(v.max() - v.min()), yaw, z - half_z, z + half_z)
+    return Footprint(
+        "box",
+        cx,
+        cy,
+        float(u.max() - u.min()),
+        float(v.max() - v.min()),
+        yaw,
+        z - half_z,
+        z + half_z,
+    )
 
 
 def _cylinder_footprint(pose: Pose3, r: float, length: float) -> Footprint:
@@ -212,10 +247,14 @@ def parse_sdf(text: bytes | str, source: str) -> World:
         root = ET.fromstring(text)
     except ET.ParseError as err:
         line = err.position[0] if getattr(err, "position", None) else "?"
-        raise WorldError(f"{source}: line {line}: malformed XML ({err}); a Gazebo world is an SDF XML file") from None
+        raise WorldError(
+            f"{source}: line {line}: malformed XML ({err}); a Gazebo world is an SDF XML file"
+        ) from None
     world_el = root if root.tag == "world" else root.find("world")
     if world_el is None:
-        raise WorldError(f"{source}: <world>: no <world> element in <{root.tag}>; a Gazebo world file is <sdf><world>…</world></sdf>")
+        raise WorldError(
+            f"{source}: <world>: no <world> element in <{root.tag}>; a Gazebo world file is <sdf><world>…</world></sdf>"
+        )
     reader = _Reader(source)
     states = world_el.findall("state")
     state = states[-1] if states else None
@@ -238,8 +277,18 @@ def parse_sdf(text: bytes | str, source: str) -> World:
     robot = None
     if reader.robot is not None:
         r = reader.robot.rot
-        robot = (float(reader.robot.t_m[0]), float(reader.robot.t_m[1]), math.atan2(r[1, 0], r[0, 0]))
-    return build_world(reader.footprints, robot, source, Path(source).stem or "gazebo-world", reader.skipped_includes)
+        robot = (
+            float(reader.robot.t_m[0]),
+            float(reader.robot.t_m[1]),
+            math.atan2(r[1, 0], r[0, 0]),
+        )
+    return build_world(
+        reader.footprints,
+        robot,
+        source,
+        Path(source).stem or "gazebo-world",
+        reader.skipped_includes,
+    )
 
 
 def load_sdf(path: str | os.PathLike[str]) -> World:
@@ -248,5 +297,7 @@ def load_sdf(path: str | os.PathLike[str]) -> World:
     try:
         data = Path(source).read_bytes()
     except OSError as err:
-        raise WorldError(f"{source}: (file): cannot read the file ({err.strerror or err}); give the path of a readable Gazebo .world file") from None
+        raise WorldError(
+            f"{source}: (file): cannot read the file ({err.strerror or err}); give the path of a readable Gazebo .world file"
+        ) from None
     return parse_sdf(data, source)

@@ -53,10 +53,19 @@ class Footprint:
 def _polygon(fp: Footprint) -> list[tuple[float, float]]:
     if fp.kind == "cylinder":
         n = 32
-        return [(fp.x_m + fp.size_a_m * math.cos(2 * math.pi * k / n), fp.y_m + fp.size_a_m * math.sin(2 * math.pi * k / n)) for k in range(n)]
+        return [
+            (
+                fp.x_m + fp.size_a_m * math.cos(2 * math.pi * k / n),
+                fp.y_m + fp.size_a_m * math.sin(2 * math.pi * k / n),
+            )
+            for k in range(n)
+        ]
     c, s = math.cos(fp.yaw_rad), math.sin(fp.yaw_rad)
     hl, hw = fp.size_a_m / 2, fp.size_b_m / 2
-    return [(fp.x_m + c * a - s * b, fp.y_m + s * a + c * b) for a, b in ((hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw))]
+    return [
+        (fp.x_m + c * a - s * b, fp.y_m + s * a + c * b)
+        for a, b in ((hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw))
+    ]
 
 
 def _bounds(poly: list[tuple[float, float]]) -> tuple[float, float, float, float]:
@@ -84,13 +93,17 @@ def _clip(poly: list[tuple[float, float]], w: float, h: float) -> list[tuple[flo
 
 
 def _area(poly: list[tuple[float, float]]) -> float:
-    return 0.5 * abs(sum(p[0] * q[1] - q[0] * p[1] for p, q in zip(poly, poly[1:] + poly[:1], strict=True)))
+    return 0.5 * abs(
+        sum(p[0] * q[1] - q[0] * p[1] for p, q in zip(poly, poly[1:] + poly[:1], strict=True))
+    )
 
 
 def _transform(fp: Footprint, theta: float, ox: float, oy: float) -> Footprint:
     c, s = math.cos(theta), math.sin(theta)
     x, y = c * fp.x_m + s * fp.y_m - ox, -s * fp.x_m + c * fp.y_m - oy
-    return Footprint(fp.kind, x, y, fp.size_a_m, fp.size_b_m, fp.yaw_rad - theta, fp.z_min_m, fp.z_max_m)
+    return Footprint(
+        fp.kind, x, y, fp.size_a_m, fp.size_b_m, fp.yaw_rad - theta, fp.z_min_m, fp.z_max_m
+    )
 
 
 def _axis_offset(yaw: float) -> float:
@@ -98,13 +111,23 @@ def _axis_offset(yaw: float) -> float:
     return abs((yaw + math.pi / 4) % (math.pi / 2) - math.pi / 4)
 
 
-def _arena(fps: list[Footprint], source: str, skipped: int) -> tuple[float, float, float, float, float]:
+def _arena(
+    fps: list[Footprint], source: str, skipped: int
+) -> tuple[float, float, float, float, float]:
     """(theta, x0, y0, x1, y1): arena orientation and inner rectangle in the rotated frame."""
     inc = f" ({skipped} <include>d models were not read)" if skipped else ""
     fix = "a maze needs static box walls around its four sides"
-    walls = [f for f in fps if f.kind == "box" and f.size_a_m >= WALL_MIN_LENGTH_M and f.size_a_m >= WALL_MIN_ASPECT * f.size_b_m]
+    walls = [
+        f
+        for f in fps
+        if f.kind == "box"
+        and f.size_a_m >= WALL_MIN_LENGTH_M
+        and f.size_a_m >= WALL_MIN_ASPECT * f.size_b_m
+    ]
     if not walls:
-        raise WorldError(f"{source}: walls: found no long thin static box to serve as an arena wall{inc}; {fix}")
+        raise WorldError(
+            f"{source}: walls: found no long thin static box to serve as an arena wall{inc}; {fix}"
+        )
     longest = max(walls, key=lambda f: f.size_a_m)
     theta = (longest.yaw_rad + math.pi / 4) % (math.pi / 2) - math.pi / 4
     if abs(theta) < 1e-4:
@@ -127,12 +150,16 @@ def _arena(fps: list[Footprint], source: str, skipped: int) -> tuple[float, floa
     inner: dict[str, float] = {}
     for side, (bs, inner_idx, along) in sides.items():
         if not bs:
-            raise WorldError(f"{source}: walls: no wall along the {side} side of the maze{inc}; {fix}")
+            raise WorldError(
+                f"{source}: walls: no wall along the {side} side of the maze{inc}; {fix}"
+            )
         best = max(bs, key=lambda b: b[along + 2] - b[along])
         inner[side] = best[inner_idx]
     x0, x1, y0, y1 = inner["left"], inner["right"], inner["bottom"], inner["top"]
     if x1 - x0 <= 0.5 or y1 - y0 <= 0.5:
-        raise WorldError(f"{source}: walls: the walls enclose no arena ({x1 - x0:.2f} x {y1 - y0:.2f} m){inc}; {fix}")
+        raise WorldError(
+            f"{source}: walls: the walls enclose no arena ({x1 - x0:.2f} x {y1 - y0:.2f} m){inc}; {fix}"
+        )
     for side, (bs, _, along) in sides.items():
         lo, hi = (x0, x1) if along == 0 else (y0, y1)
         covered = _covered([(b[along], b[along + 2]) for b in bs], lo, hi)
@@ -157,9 +184,20 @@ def _trim_box(fp: Footprint, w: float, h: float, margin: float) -> Footprint | N
     """The largest box (same yaw) inside the arena, cut along its length and/or its width."""
     c, s = math.cos(fp.yaw_rad), math.sin(fp.yaw_rad)
     u, v = (c, s), (-s, c)
-    planes = ((1.0, 0.0, w - margin), (-1.0, 0.0, -margin), (0.0, 1.0, h - margin), (0.0, -1.0, -margin))  # a·p <= b
+    planes = (
+        (1.0, 0.0, w - margin),
+        (-1.0, 0.0, -margin),
+        (0.0, 1.0, h - margin),
+        (0.0, -1.0, -margin),
+    )  # a·p <= b
 
-    def interval(lo: float, hi: float, axis: tuple[float, float], fixed: tuple[float, float], other: tuple[float, float]) -> tuple[float, float] | None:
+    def interval(
+        lo: float,
+        hi: float,
+        axis: tuple[float, float],
+        fixed: tuple[float, float],
+        other: tuple[float, float],
+    ) -> tuple[float, float] | None:
         # points p = centre + s·axis + t·other for t in `fixed`; keep s in [lo, hi]
         for ax, ay, b in planes:
             au = ax * axis[0] + ay * axis[1]
@@ -194,29 +232,48 @@ def _trim_box(fp: Footprint, w: float, h: float, margin: float) -> Footprint | N
     return Footprint("box", x, y, s1 - s0, t1 - t0, fp.yaw_rad, fp.z_min_m, fp.z_max_m)
 
 
+def _rounded(fp: Footprint) -> Obstacle:
+    if fp.kind == "cylinder":
+        return Cylinder(
+            round(float(fp.x_m), 4), round(float(fp.y_m), 4), round(float(fp.size_a_m), 4)
+        )
+    yaw_deg = round(math.degrees(fp.yaw_rad) % 180.0, 3) % 180.0
+    return Box(
+        round(float(fp.x_m), 4),
+        round(float(fp.y_m), 4),
+        round(float(fp.size_a_m), 4),
+        round(float(fp.size_b_m), 4),
+        float(yaw_deg),
+    )
+
+
 def _obstacle(fp: Footprint, w: float, h: float) -> Obstacle | None:
     """The rounded obstacle of a footprint in arena coordinates, trimmed to lie inside."""
+    ob = _rounded(fp)
+    if inside_arena(ob, w, h):
+        return ob
     for margin in _MARGINS_M:
-        ob: Obstacle | None
         if fp.kind == "cylinder":
-            r = min(fp.size_a_m, fp.x_m - margin, w - margin - fp.x_m, fp.y_m - margin, h - margin - fp.y_m)
-            ob = Cylinder(round(fp.x_m, 4), round(fp.y_m, 4), round(r, 4)) if r > THIN_M else None
-        else:
-            cut = _trim_box(fp, w, h, margin) if margin > _MARGINS_M[0] or not _fits(fp, w, h) else fp
-            if cut is None:
+            r = min(
+                fp.size_a_m,
+                fp.x_m - margin,
+                w - margin - fp.x_m,
+                fp.y_m - margin,
+                h - margin - fp.y_m,
+            )
+            if r <= THIN_M:
                 return None
-            yaw_deg = round(math.degrees(cut.yaw_rad) % 180.0, 3) % 180.0
-            ob = Box(round(cut.x_m, 4), round(cut.y_m, 4), round(cut.size_a_m, 4), round(cut.size_b_m, 4), yaw_deg)
-        if ob is None:
+            cut: Footprint | None = Footprint(
+                fp.kind, fp.x_m, fp.y_m, r, r, 0.0, fp.z_min_m, fp.z_max_m
+            )
+        else:
+            cut = _trim_box(fp, w, h, margin)
+        if cut is None:
             return None
+        ob = _rounded(cut)
         if inside_arena(ob, w, h):
             return ob
     return None
-
-
-def _fits(fp: Footprint, w: float, h: float) -> bool:
-    x0, y0, x1, y1 = _bounds(_polygon(fp))
-    return x0 >= 0 and y0 >= 0 and x1 <= w and y1 <= h
 
 
 def build_world(
@@ -246,7 +303,9 @@ def build_world(
     if robot is not None:
         c, s = math.cos(theta), math.sin(theta)
         x, y = c * robot[0] + s * robot[1] - x0, -s * robot[0] + c * robot[1] - y0
-        start: Pose2D = pose_from_deg(round(x, 4), round(y, 4), round(math.degrees(robot[2] - theta), 3))
+        start: Pose2D = pose_from_deg(
+            round(x, 4), round(y, 4), round(math.degrees(robot[2] - theta), 3)
+        )
         if 0 < start.x_m < w and 0 < start.y_m < h and start_fits(world, start):
             world = world.with_start(start)
     return world

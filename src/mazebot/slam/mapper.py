@@ -1,0 +1,49 @@
+"""The live `slam` mapper: mazebot's particle filter behind the Mapper protocol.
+
+Registered as "slam" (`mazebot run --mapper slam`). Every tick's odometry and, when present,
+scan go to a `ParticleFilter` (which processes a scan only after its motion thresholds). The map
+frame is the robot's start pose, as for the `odom` mapper: the filter starts at the odometry
+pose of the first scan. Between processed scans the pose is the best particle's last corrected
+pose composed with the odometry since.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+import numpy as np
+
+from mazebot.mapping.base import register_mapper
+from mazebot.mapping.grid import OccupancyGrid
+from mazebot.msgs import LaserScan, Odometry, Pose2D
+from mazebot.slam.filter import ParticleFilter
+
+
+@register_mapper("slam")
+class SlamMapper:
+    name: ClassVar[str] = "slam"
+    needs_truth: ClassVar[bool] = False
+
+    def __init__(self, config, rng: np.random.Generator) -> None:  # noqa: ANN001 (MazebotConfig)
+        self.config = config
+        self.rng = rng
+        self.mount = Pose2D(config.laser.mount_x_m, 0.0, 0.0)
+        self.filter: ParticleFilter | None = None
+        self._empty = OccupancyGrid(config.slam.resolution_m, 0.0, 0.0, np.full((1, 1), -1, np.int8))
+
+    def update(self, odom: Odometry, scan: LaserScan | None, truth: Pose2D | None = None) -> Pose2D:
+        if scan is not None:
+            if self.filter is None:
+                self.filter = ParticleFilter(self.config.slam, self.rng, self.mount, odom.pose)
+            self.filter.step(odom.pose, scan)
+        pf = self.filter
+        if pf is None or pf.last_odom is None:
+            return odom.pose
+        return pf.best_pose().compose(odom.pose.relative_to(pf.last_odom))
+
+    def grid(self) -> OccupancyGrid:
+        return self._empty if self.filter is None else self.filter.grid()
+
+    @property
+    def map_version(self) -> int:
+        return 0 if self.filter is None else self.filter.map_version

@@ -1,0 +1,69 @@
+"""`mazebot world random|import|show` through the installed console script."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from mazebot.world.io import load_world
+from mazebot.world.random_maze import random_world
+
+MAZEBOT = Path(sys.executable).parent / "mazebot"
+
+
+def run(*args: str | Path, cwd: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [str(MAZEBOT), *map(str, args)], cwd=cwd, capture_output=True, text=True, timeout=120
+    )
+
+
+def test_random_then_show(tmp_path: Path) -> None:
+    r = run("world", "random", "--seed", "11", "-o", "m.yaml", "--png", "m.png", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "wrote m.yaml" in r.stdout
+    assert load_world(tmp_path / "m.yaml") == random_world(11)
+    assert (tmp_path / "m.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    r = run("world", "show", "m.yaml", "-o", "again.png", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "again.png").stat().st_size > 1000
+
+
+def test_import_gazebo_world(tmp_path: Path, shared_dir: Path) -> None:
+    src = shared_dir / "worlds" / "gazebo" / "mie443-2021-world_practice.world"
+    r = run("world", "import", src, "-o", "practice.yaml", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    w = load_world(tmp_path / "practice.yaml")
+    assert (w.width_m, w.height_m, len(w.obstacles)) == (5.85, 5.85, 33)
+
+
+@pytest.mark.parametrize(
+    ("args", "expect"),
+    [
+        (("world", "show", "bad.yaml", "-o", "x.png"), "bad.yaml: version: unsupported version 7"),
+        (("world", "show", "none.yaml", "-o", "x.png"), "none.yaml: (file): cannot read the file"),
+        (("world", "import", "bad.world", "-o", "x.yaml"), "bad.world: line 1: malformed XML"),
+        (
+            ("world", "random", "--seed", "1", "-o", "x.world"),
+            "x.world: -o: world files are written as YAML",
+        ),
+    ],
+)
+def test_bad_input_exits_2_with_one_line(
+    tmp_path: Path, args: tuple[str, ...], expect: str
+) -> None:
+    (tmp_path / "bad.yaml").write_text("version: 7\narena: {width: 2, height: 2}\n")
+    (tmp_path / "bad.world").write_text("<sdf><world>")
+    r = run(*args, cwd=tmp_path)
+    assert r.returncode == 2
+    assert "Traceback" not in r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1, r.stderr
+    assert lines[0].startswith("mazebot: error: ") and expect in lines[0]
+    assert (
+        not (tmp_path / "x.png").exists()
+        and not (tmp_path / "x.yaml").exists()
+        and not (tmp_path / "x.world").exists()
+    )
