@@ -20,6 +20,7 @@ import numpy as np
 from mazebot.atomic import atomic_write_bytes
 from mazebot.mapping.grid import FREE, OCCUPIED
 from mazebot.runner import RunResult
+from mazebot.world.render import draw_world
 
 
 def map_image(data: np.ndarray) -> np.ndarray:
