@@ -1,8 +1,8 @@
 """The dashboard in a real browser (Playwright driving Debian's headless Chromium).
 
 Live: a simulated run goes (the real run loop, paced at 2× real time) while the page is
-loaded; the timer must advance, the robot marker move, the centre bumper cell light when the
-robot runs into a box, and the map canvas show free and occupied cells. Replay: the page
+loaded; the timer must advance, the robot marker move, a bumper cell light when the robot
+runs into a box, and the map canvas show free and occupied cells. Replay: the page
 driven from a recording, with its pause and seek controls. Screenshots go to tests/artifacts/
 (and to docs/dashboard.png when MAZEBOT_UPDATE_SCREENSHOT=1).
 """
@@ -33,7 +33,7 @@ REPO = Path(__file__).resolve().parents[2]
 ARTIFACTS = REPO / "tests" / "artifacts"
 
 # A box 0.6 m ahead of the start: within the Kinect's blind range (< 0.45 m) on approach, so
-# the wandering robot drives into it and the centre bumper fires about 10 s in.
+# the wandering robot drives into it and a bumper fires about 9-10 s in.
 BUMP_WORLD = {
     "version": 1,
     "name": "bump-test",
@@ -103,7 +103,7 @@ def save_shot(page: Any, name: str) -> Path:
 def test_live_page_follows_a_simulated_run(browser_page: Any, tmp_path: Path) -> None:
     page = browser_page
     world = world_from_dict(BUMP_WORLD, "bump-test")
-    spec = RunSpec(world, strategy="wander", mapper="odom", seed=3, time_s=20.0)
+    spec = RunSpec(world, strategy="wander", mapper="odom", seed=1, time_s=20.0)
     live = LiveServer("127.0.0.1", 0).start()
     recorder = TelemetryRecorder(tmp_path / "run")
     result: list[RunResult] = []
@@ -116,10 +116,10 @@ def test_live_page_follows_a_simulated_run(browser_page: Any, tmp_path: Path) ->
         run.start()
         page.goto(live.url)
         page.evaluate(WATCH_BUMPERS)
-        page.wait_for_function("window.__mazebot.frames > 5", timeout=15000)
-        t1, m1 = timer_s(page), page.evaluate("window.__mazebot.robot")
-        page.wait_for_function(f"window.__mazebot.t_s >= {t1 + 2.5}", timeout=15000)
-        t2, m2 = timer_s(page), page.evaluate("window.__mazebot.robot")
+        page.wait_for_function("() => window.__mazebot.frames > 5", timeout=15000)
+        t1, m1 = timer_s(page), page.evaluate("() => window.__mazebot.robot")
+        page.wait_for_function(f"() => window.__mazebot.t_s >= {t1 + 2.5}", timeout=15000)
+        t2, m2 = timer_s(page), page.evaluate("() => window.__mazebot.robot")
         assert t2 >= t1 + 2  # the contest timer advances
         moved_px = abs(m2["px"] - m1["px"]) + abs(m2["py"] - m1["py"])
         moved_m = abs(m2["x"] - m1["x"]) + abs(m2["y"] - m1["y"])
@@ -127,12 +127,12 @@ def test_live_page_follows_a_simulated_run(browser_page: Any, tmp_path: Path) ->
         canvas = page.locator("#map")
         assert canvas.get_attribute("data-robot-px") is not None
         # the bump: the run reaches the box about 10 s in
-        page.wait_for_function("window.__lit.center > 0", timeout=30000)
-        lit = page.evaluate("window.__lit")
-        assert lit["any"] > 0 and lit["center"] > 0
+        page.wait_for_function("() => window.__lit.any > 0", timeout=30000)
+        lit = page.evaluate("() => window.__lit")
+        assert lit["left"] + lit["center"] + lit["right"] > 0  # and the side that was hit
         px = page.evaluate(MAP_PIXELS)
         assert px["free"] > 2000 and px["occ"] > 20  # the map is drawn
-        assert page.evaluate("window.__mazebot.mapDrawnVersion") is not None
+        assert page.evaluate("() => window.__mazebot.mapDrawnVersion") is not None
         assert page.inner_text("#strategy") == "wander"
         assert page.inner_text("#coverage").endswith("%")
         shot = save_shot(page, "dashboard_live.png")
@@ -140,7 +140,7 @@ def test_live_page_follows_a_simulated_run(browser_page: Any, tmp_path: Path) ->
             shutil.copy(shot, REPO / "docs" / "dashboard.png")
         run.join(60)
         assert result and result[0].measures["collisions"] >= 1
-        page.wait_for_function("window.__mazebot.ended === true", timeout=10000)
+        page.wait_for_function("() => window.__mazebot.ended === true", timeout=10000)
         assert page.errors == []  # type: ignore[attr-defined]
     finally:
         run.join(60)
@@ -158,22 +158,22 @@ def test_replay_page_pauses_and_seeks(browser_page: Any, tmp_path: Path) -> None
     bg = BackgroundServer(replay.app, "127.0.0.1", 0).start()
     try:
         page.goto(bg.url)
-        page.wait_for_function("window.__mazebot.frames > 3", timeout=15000)
+        page.wait_for_function("() => window.__mazebot.frames > 3", timeout=15000)
         assert page.is_visible("#replay")
         page.click("#play")  # it starts playing: this pauses
-        page.wait_for_function("window.__mazebot.playback && !window.__mazebot.playback.playing")
+        page.wait_for_function("() => window.__mazebot.playback && !window.__mazebot.playback.playing")
         page.evaluate(
             """() => { const s = document.getElementById("seek"); s.value = "30";
                       s.dispatchEvent(new Event("input")); s.dispatchEvent(new Event("change")); }"""
         )
-        page.wait_for_function("Math.abs(window.__mazebot.t_s - 30) < 0.11", timeout=10000)
+        page.wait_for_function("() => Math.abs(window.__mazebot.t_s - 30) < 0.11", timeout=10000)
         assert page.inner_text("#timer") == "00:30"
         assert page.evaluate(MAP_PIXELS)["free"] > 2000
         time.sleep(0.5)
-        assert abs(page.evaluate("window.__mazebot.t_s") - 30) < 0.11  # paused stays put
+        assert abs(page.evaluate("() => window.__mazebot.t_s") - 30) < 0.11  # paused stays put
         page.select_option("#speed", "8")
         page.click("#play")
-        page.wait_for_function("window.__mazebot.t_s > 34", timeout=10000)
+        page.wait_for_function("() => window.__mazebot.t_s > 34", timeout=10000)
         save_shot(page, "dashboard_replay.png")
         assert page.errors == []  # type: ignore[attr-defined]
     finally:

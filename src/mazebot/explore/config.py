@@ -65,7 +65,10 @@ class WallConfig(BaseModel):
     turn_radps: float = Field(0.8, gt=0, description="turning rate in place, rad/s")
     k_dist: float = Field(2.0, ge=0, description="yaw rate per metre of distance error")
     k_bearing: float = Field(1.2, ge=0, description="yaw rate per radian of bearing error")
-    max_radps: float = Field(0.9, gt=0, description="yaw-rate limit while following, rad/s")
+    max_radps: float = Field(0.9, gt=0, description="left yaw-rate limit while following, rad/s")
+    max_right_radps: float = Field(
+        0.45, gt=0, description="right yaw-rate limit while following (no tight spins), rad/s"
+    )
     front_stop_m: float = Field(0.55, gt=0, description="corridor length that must be clear, m")
     side_margin_m: float = Field(0.06, ge=0, description="corridor half-width beyond radius, m")
     lookahead_s: float = Field(1.0, gt=0, description="heading wanted = yaw rate × this, s")

@@ -12,7 +12,8 @@ this strategy plans on the map the mapper builds. It
 - on arrival turns to look at the unknown the frontier borders;
 - after a bump backs off, blacklists the goal and re-plans; a goal with no progress for
   `progress_timeout_s` is blacklisted too;
-- reports "done" when a full look around finds no frontier left.
+- when every frontier has failed, forgets the failures once and tries them all again;
+- reports "done" when a full look around finds no frontier left to try.
 """
 
 from __future__ import annotations
@@ -36,15 +37,15 @@ class FrontierConfig(BaseModel):
     speed_mps: float = Field(0.25, gt=0, description="cruise speed asked for (governor caps), m/s")
     turn_radps: float = Field(1.0, gt=0, description="turn-in-place rate, rad/s")
     look_radps: float = Field(0.8, gt=0, description="rotation rate of a 360° look, rad/s")
-    inflation_m: float = Field(0.20, gt=0, description="lethal distance centre→obstacle, m")
-    comfort_m: float = Field(0.5, gt=0, description="paths prefer this clearance, m")
-    wall_penalty: float = Field(4.0, ge=0, description="extra cost per metre near walls")
+    inflation_m: float = Field(0.19, gt=0, description="lethal distance centre→obstacle, m")
+    comfort_m: float = Field(0.45, gt=0, description="paths prefer this clearance, m")
+    wall_penalty: float = Field(8.0, ge=0, description="extra cost per metre near walls")
     unknown_ok_m: float = Field(0.55, ge=0, description="unknown space passable this near, m")
-    min_frontier_cells: int = Field(4, ge=1, description="smaller frontiers are ignored")
+    min_frontier_cells: int = Field(3, ge=1, description="smaller frontiers are ignored")
     size_gain: float = Field(0.3, ge=0, description="cost bonus per metre of frontier")
     turn_cost_m: float = Field(0.3, ge=0, description="cost per radian of heading change, m")
     replan_s: float = Field(1.0, gt=0, description="re-plan period, s")
-    lookahead_m: float = Field(0.35, gt=0, description="pure-pursuit lookahead, m")
+    lookahead_m: float = Field(0.25, gt=0, description="pure-pursuit lookahead, m")
     goal_tolerance_m: float = Field(0.2, gt=0, description="goal reached within, m")
     progress_timeout_s: float = Field(12.0, gt=0, description="no progress → blacklist, s")
     blacklist_radius_m: float = Field(0.4, gt=0, description="blacklisted area radius, m")
@@ -78,12 +79,15 @@ class FrontierExplorer:
         self.best_dist_m = math.inf
         self.progress_t_s = 0.0
         self.final_look_done = False
+        self.bumps: list[tuple[float, float]] = []  # contact points remembered as obstacles
+        self.second_chance_used = False
 
     # -- the state machine ---------------------------------------------------------------
     def step(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> StrategyOutput:
         c = self.cfg
         if any(obs.bumpers) and t_s >= self.backup_until_s:
             self.backup_until_s = t_s + c.backup_s
+            self._remember_bump(obs)
             self._fail_goal(t_s)
         if t_s < self.backup_until_s:
             return self._out(Twist(-0.1, 0.0), "bumper")
@@ -109,6 +113,17 @@ class FrontierExplorer:
             return self._out(Twist(0.0, math.copysign(c.turn_radps * 0.8, err)), "exploring")
         return self._out(self._follow(obs, t_s), "exploring")
 
+    def _remember_bump(self, obs: Observation) -> None:
+        """Mark the contact point as an obstacle (as Nav2's range/bumper costmap layers do)."""
+        p = obs.pose
+        for pressed, rel in zip(
+            obs.bumpers, (math.radians(60), 0.0, math.radians(-60)), strict=True
+        ):
+            if pressed:
+                a = p.yaw_rad + rel
+                self.bumps.append((p.x_m + 0.2 * math.cos(a), p.y_m + 0.2 * math.sin(a)))
+        self.bumps = self.bumps[-200:]
+
     def _look(self, obs: Observation) -> Twist | None:
         yaw = obs.pose.yaw_rad
         if self.look_last_yaw is not None:
@@ -128,7 +143,7 @@ class FrontierExplorer:
         self.blacklist = [b for b in self.blacklist if b[2] > t_s]
         res = search(grid, obs.pose, inflation_m=c.inflation_m, comfort_m=c.comfort_m,
                      wall_penalty=c.wall_penalty, unknown_ok_m=c.unknown_ok_m,
-                     min_cells=c.min_frontier_cells)  # fmt: skip
+                     min_cells=c.min_frontier_cells, extra_obstacles=tuple(self.bumps))  # fmt: skip
         self.result = res
         best, best_score = None, math.inf
         for f in res.frontiers:
@@ -140,6 +155,12 @@ class FrontierExplorer:
             if score < best_score:
                 best, best_score = f, score
         if best is None:
+            if res.frontiers and not self.second_chance_used:
+                # every frontier failed once: forget the failures and try each again
+                self.second_chance_used = True
+                self.blacklist = []
+                self.next_plan_s = t_s
+                return
             if not self.final_look_done:
                 self.final_look_done = True
                 self._start_look()

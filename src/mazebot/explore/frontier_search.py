@@ -9,12 +9,13 @@ on them. Given an `OccupancyGrid` (map frame) and a pose it:
    traversable only within `unknown_ok_m` of the robot (the Kinect is blind below 0.45 m, so
    the robot's own surroundings start unknown);
 3. runs Dijkstra (8-connected, numba) from the robot's cell;
+   Extra obstacle points (bump locations) count as occupied cells.
 4. marks frontier cells — traversable, known-free cells with an unknown cell within
    `frontier_reach_cells` — clusters them (8-connected) and keeps clusters of at least
    `min_cells` reachable cells;
-5. returns each cluster's best goal (its reachable cell nearest in path cost), its size, the
-   direction from the goal towards the unknown cells it borders, and the path to every goal on
-   demand.
+5. returns two goals per cluster — the cell nearest the cluster's middle (explore_lite's
+   choice, the better view) and the cell nearest in path cost — each with the cluster's size and
+   the direction from the goal towards the unknown it borders; paths to any goal on demand.
 """
 
 from __future__ import annotations
@@ -115,6 +116,18 @@ def _dijkstra(
     return dist, parent
 
 
+def _look_yaw(unknown: np.ndarray, xs: np.ndarray, ys: np.ndarray, br: int, bc: int,
+              pose: Pose2D, win: int = 6) -> float:  # fmt: skip
+    """Direction from a goal cell towards the unknown cells around it."""
+    r0, r1 = max(0, br - win), min(unknown.shape[0], br + win + 1)
+    c0, c1 = max(0, bc - win), min(unknown.shape[1], bc + win + 1)
+    ur, uc = np.nonzero(unknown[r0:r1, c0:c1])
+    gx, gy = xs[bc], ys[br]
+    if len(ur):
+        return math.atan2(float(np.mean(ys[ur + r0])) - gy, float(np.mean(xs[uc + c0])) - gx)
+    return math.atan2(gy - pose.y_m, gx - pose.x_m)
+
+
 def search(
     grid: OccupancyGrid,
     pose: Pose2D,
@@ -126,6 +139,7 @@ def search(
     frontier_reach_cells: int = 1,
     min_cells: int = 4,
     margin_cells: int = 8,
+    extra_obstacles: tuple[tuple[float, float], ...] = (),
 ) -> SearchResult:
     res = grid.resolution_m
     known = grid.data != UNKNOWN
@@ -143,6 +157,11 @@ def search(
         c0, c1 = max(0, rc - margin_cells), min(grid.width, rc + margin_cells + 1)
     data = grid.data[r0:r1, c0:c1]
     occ, free, unknown = data == OCCUPIED, data == FREE, data == UNKNOWN
+    for ox, oy in extra_obstacles:  # e.g. where a bumper hit something the map does not show
+        orow = int((oy - grid.origin_y_m) // res) - r0
+        ocol = int((ox - grid.origin_x_m) // res) - c0
+        if 0 <= orow < occ.shape[0] and 0 <= ocol < occ.shape[1]:
+            occ[orow, ocol] = True
     clearance = (
         ndimage.distance_transform_edt(~occ) * res if occ.any() else np.full(data.shape, 1e9)
     )
@@ -172,22 +191,14 @@ def search(
         flat_d = dist.ravel()
         for lab in big:
             cells = np.flatnonzero(flat_l == lab)
-            best = int(cells[np.argmin(flat_d[cells])])
-            br, bc = divmod(best, data.shape[1])
-            gx, gy = xs[bc], ys[br]
-            # look towards the unknown cells near the goal
-            win = 6
-            ur0, ur1 = max(0, br - win), min(data.shape[0], br + win + 1)
-            uc0, uc1 = max(0, bc - win), min(data.shape[1], bc + win + 1)
-            ur, uc = np.nonzero(unknown[ur0:ur1, uc0:uc1])
-            if len(ur):
-                look = math.atan2(
-                    float(np.mean(ys[ur + ur0])) - gy, float(np.mean(xs[uc + uc0])) - gx
-                )
-            else:
-                look = math.atan2(gy - pose.y_m, gx - pose.x_m)
             cr, cc = np.divmod(cells, data.shape[1])
-            out.append(Frontier(float(gx), float(gy), look, float(len(cells) * res),
-                                float(flat_d[best] * res), float(xs[cc].mean()), float(ys[cr].mean())))  # fmt: skip
+            mx, my = float(xs[cc].mean()), float(ys[cr].mean())
+            nearest = int(cells[np.argmin(flat_d[cells])])
+            middle = int(cells[np.argmin(np.hypot(xs[cc] - mx, ys[cr] - my))])
+            for best in dict.fromkeys((middle, nearest)):  # two vantage points per frontier
+                br, bc = divmod(best, data.shape[1])
+                gx, gy = float(xs[bc]), float(ys[br])
+                out.append(Frontier(gx, gy, _look_yaw(unknown, xs, ys, br, bc, pose),
+                                    float(len(cells) * res), float(flat_d[best] * res), mx, my))  # fmt: skip
     return SearchResult(tuple(out), dist * res, parent, r0, c0, res, grid.origin_x_m,
                         grid.origin_y_m, lethal)  # fmt: skip

@@ -5,7 +5,7 @@ beside the robot) and from the current scan (NaN beams ahead mean "closer than 0
 Modes:
 
 - ``seek``: no wall yet: drive straight until something is ahead or on the right.
-- ``follow``: a feedback law on the nearest obstacle point on the right (sector −150°…−30°):
+- ``follow``: a feedback law on the nearest obstacle point on the right (sector −120°…−20°; points behind do not pull):
   ω = −k_dist·(d − target) + k_bearing·(β + 90°), plus a push away from anything closer than
   ``0.8·target`` on the left. Following the nearest *point* rather than a fitted line makes
   cylinders and convex corners smooth arcs (no oscillation: the bearing term damps the
@@ -126,7 +126,7 @@ class WallFollower:
         if len(pts):
             d = np.hypot(pts[:, 0], pts[:, 1])
             ang = np.arctan2(pts[:, 1], pts[:, 0])
-            right = (ang <= -math.radians(20)) & (ang >= -math.radians(150))
+            right = (ang <= -math.radians(20)) & (ang >= -math.radians(120))
             if np.any(right):
                 i = int(np.argmin(np.where(right, d, np.inf)))
                 d_r, b_r = float(d[i]), float(ang[i])
@@ -213,8 +213,8 @@ class WallFollower:
             w = -c.k_dist * (d_r - c.target_m) + c.k_bearing * (b_r + math.pi / 2)
             if d_l < 0.8 * c.target_m:
                 w -= c.k_dist * (0.8 * c.target_m - d_l)
-            w = max(-c.max_radps, min(c.max_radps, w))
-            v = c.speed_mps * max(0.3, 1.0 - 0.7 * abs(w) / c.max_radps)
+            w = max(-c.max_right_radps, min(c.max_radps, w))
+            v = c.speed_mps * max(0.5, 1.0 - 0.5 * abs(w) / c.max_radps)
         elif self.mode == "find":
             self.find_turned_rad += abs(dyaw)
             if self.find_turned_rad > 2 * math.pi:

@@ -68,6 +68,11 @@ class SlamConfig(BaseModel):
     )
     lattice_m: float = Field(0.02, gt=0, description="spacing of the proposal lattice, m")
     lattice_rad: float = Field(0.01, gt=0, description="spacing of the proposal lattice, rad")
+    refine: Literal["none", "skipped", "all"] = Field(
+        "skipped",
+        description="offline: after the run, match the scans the filter skipped (or all) "
+        "against the best particle's final map, starting from the odometry-composed pose",
+    )
     resample_threshold: float = Field(
         0.5, gt=0, le=1, description="resample when N_eff < this × particles"
     )

@@ -222,3 +222,17 @@ def match_all(
         out[p, 1] = mu[1] + l10 * z[0] + l11 * z[1]
         out[p, 2] = mu[2] + l20 * z[0] + l21 * z[1] + l22 * z[2]
     return out, dlogw, scores
+
+
+@nb.njit(cache=True)
+def refine(table, cells, res, origin, tile, pose, mount, bx, by, fx, fy, prm, lstep, astep, levels, min_score):  # pragma: no cover
+    """Match one scan against one (final) map from `pose`; returns the pose and whether the
+    match was good enough (score ≥ min_score) to replace it."""
+    x, y, a, sc = _climb(table, cells, res, origin, tile, pose, mount, bx, by, fx, fy, prm, lstep, astep, levels)
+    out = np.empty(3)
+    ok = sc >= min_score
+    if ok:
+        out[0], out[1], out[2] = x, y, a
+    else:
+        out[0], out[1], out[2] = pose[0], pose[1], pose[2]
+    return out, ok

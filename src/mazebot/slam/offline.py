@@ -17,9 +17,11 @@ import numpy as np
 
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Pose2D
+from mazebot.slam.beams import prepare
 from mazebot.slam.config import SlamConfig
 from mazebot.slam.filter import ParticleFilter, _compose
 from mazebot.slam.log import RecordedLog, odometry_at
+from mazebot.slam.matcher import refine
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -43,6 +45,23 @@ def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     out[:, 0] = c * dx + s * dy
     out[:, 1] = -s * dx + c * dy
     out[:, 2] = (b[:, 2] - a[:, 2] + np.pi) % (2 * np.pi) - np.pi
+    return out
+
+
+def refine_poses(pf: ParticleFilter, scans, poses: np.ndarray, todo: np.ndarray) -> np.ndarray:  # noqa: ANN001
+    """Match scans `todo` against the best particle's final map, starting from `poses`."""
+    cfg, pool = pf.cfg, pf.pool
+    table = pool.tables[pf.best]
+    out = poses.copy()
+    for i in todo:
+        b = prepare(scans[i], cfg)
+        if len(b.match_x) < 3:
+            continue
+        out[i], _ok = refine(
+            table, pool.cells, pool.res, pool.origin_m, pool.tile, poses[i], pf.mount, b.match_x,
+            b.match_y, b.free_x, b.free_y, pf._prm, cfg.lstep_m, cfg.astep_rad, cfg.match_levels,
+            cfg.min_score_frac * len(b.match_x),
+        )  # fmt: skip
     return out
 
 
@@ -92,6 +111,9 @@ def run_log(
         ref = np.array(step_scan)[k]
         rel = _relative(odom[ref], odom)
         poses = _compose(traj[k], rel)
+        if cfg.refine != "none":
+            todo = np.flatnonzero(~processed if cfg.refine == "skipped" else np.ones(len(scans), bool))
+            poses = refine_poses(pf, scans, poses, todo)
     return SlamResult(
         stamps, poses, processed, pf.grid(), pf.steps, pf.resamples, pf.pool.tiles_in_use,
         pf.pool.nbytes, tuple(warnings),

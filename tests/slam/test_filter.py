@@ -1,0 +1,93 @@
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mazebot.msgs import Pose2D
+from mazebot.slam.config import SlamConfig
+from mazebot.slam.filter import ParticleFilter
+from mazebot.slam.offline import run_log
+
+from slam_synth import WALLS, make_log, scan_at
+
+CFG = SlamConfig(particles=8, linear_update_m=0.3, angular_update_rad=0.2, map_extent_m=40.0)
+
+
+def _errors(poses: np.ndarray, truth: list[Pose2D]) -> np.ndarray:
+    t = np.array([[p.x_m, p.y_m] for p in truth])
+    return np.hypot(*(poses[:, :2] - t).T)
+
+
+def test_slam_beats_drifting_odometry(synthetic_log) -> None:
+    log, truth = synthetic_log
+    res = run_log(log, CFG, np.random.default_rng(0), Pose2D())
+    odo = _errors(log.odom_xyyaw, truth)
+    slam = _errors(res.poses, truth)
+    assert odo.max() > 0.5  # the odometry really drifts
+    assert slam.mean() < 0.08 and slam.max() < 0.2
+    assert res.processed.sum() < len(log.scans)  # motion thresholds skip scans
+    assert len(res.poses) == len(log.scans)
+
+
+def test_map_has_walls_where_the_world_has_them(synthetic_log) -> None:
+    log, _ = synthetic_log
+    g = run_log(log, CFG, np.random.default_rng(0), Pose2D()).grid
+    ys, xs = np.nonzero(g.data == 100)
+    px = g.origin_x_m + (xs + 0.5) * g.resolution_m
+    py = g.origin_y_m + (ys + 0.5) * g.resolution_m
+    ax, ay, bx, by = WALLS.T
+    # distance of every occupied cell to the nearest wall segment
+    vx, vy = bx - ax, by - ay
+    t = ((px[:, None] - ax) * vx + (py[:, None] - ay) * vy) / (vx * vx + vy * vy)
+    t = np.clip(t, 0, 1)
+    d = np.hypot(px[:, None] - ax - t * vx, py[:, None] - ay - t * vy).min(axis=1)
+    assert len(d) > 300
+    assert np.mean(d < 0.1) > 0.95
+    assert (g.data == 0).sum() > 5000
+
+
+def test_same_seed_same_result(synthetic_log) -> None:
+    log, _ = synthetic_log
+    a = run_log(log, CFG, np.random.default_rng(5), Pose2D())
+    b = run_log(log, CFG, np.random.default_rng(5), Pose2D())
+    assert np.array_equal(a.poses, b.poses) and np.array_equal(a.grid.data, b.grid.data)
+
+
+def test_narrow_kinect_scans_with_nan_outside_range() -> None:
+    log, truth = make_log(n=160, beams=640, fov=1.046, seed=2)
+    scans = []
+    for s in log.scans:  # Kinect-like: NaN beyond 0.45–10 m
+        r = s.ranges.copy()
+        r[(r < 0.45) | (r > 10.0) | ~np.isfinite(r)] = np.nan
+        scans.append(type(s)(s.stamp_s, s.angle_min, s.angle_max, s.angle_increment, 0.45, 10.0, r))
+    from dataclasses import replace
+
+    log = replace(log, scans=tuple(scans), laser_pose=None)
+    res = run_log(log, CFG, np.random.default_rng(0), Pose2D(-0.087, 0.0, 0.0))
+    # the scans were cast from the base centre, so a -0.087 m mount is a small systematic error;
+    # the filter must still stay well below the odometry drift
+    assert _errors(res.poses, truth).mean() < 0.5 * _errors(log.odom_xyyaw, truth).mean()
+
+
+def test_all_nan_and_empty_scans_change_nothing() -> None:
+    pf = ParticleFilter(CFG, np.random.default_rng(0), Pose2D())
+    s = scan_at(Pose2D(), 0.0)
+    nan = type(s)(0.0, s.angle_min, s.angle_max, s.angle_increment, 0.1, 20.0, np.full(181, np.nan, np.float32))
+    assert not pf.step(Pose2D(), nan)  # no map can start from a blind scan
+    assert pf.step(Pose2D(), s)
+    v = pf.map_version
+    assert pf.step(Pose2D(1.0, 0, 0), nan)  # processed (odometry only), map unchanged
+    assert pf.map_version == v
+    assert math.isclose(pf.best_pose().x_m, 1.0, abs_tol=0.3)
+
+
+def test_trajectory_is_the_best_particles_history(synthetic_log) -> None:
+    log, _ = synthetic_log
+    pf = ParticleFilter(CFG, np.random.default_rng(1), Pose2D())
+    for s, o in zip(log.scans, log.odom_xyyaw, strict=True):
+        pf.step(Pose2D(*o), s)
+    traj = pf.trajectory()
+    assert traj.shape == (pf.steps + 1, 3)
+    assert np.allclose(traj[-1], pf.poses[pf.best])
+    assert np.allclose(traj[0], 0.0)
