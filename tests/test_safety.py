@@ -103,7 +103,9 @@ def test_unknown_cells_near_count_as_obstacles_but_not_under_the_footprint():
     data[np.hypot(xs, ys) < CFG.robot.radius_m] = UNKNOWN
     footprint_only = OccupancyGrid(0.05, -3.0, -3.0, data)
     assert math.isinf(map_clearance_m(pose, footprint_only, CFG, 0.8))
-    cfg = CFG.model_copy(update={"safety": CFG.safety.model_copy(update={"unknown_is_obstacle": False})})
+    cfg = CFG.model_copy(
+        update={"safety": CFG.safety.model_copy(update={"unknown_is_obstacle": False})}
+    )
     assert math.isinf(map_clearance_m(pose, unknown, cfg, 0.8))
 
 

@@ -29,7 +29,7 @@ def corridor() -> OccupancyGrid:
 
 def test_corridor_has_a_frontier_at_each_end() -> None:
     res = search(corridor(), Pose2D(0.0, 0.0, 0.0), **KW)
-    xs = sorted({round(f.goal_x_m, 2) for f in res.frontiers})
+    xs = sorted(f.goal_x_m for f in res.frontiers)
     assert xs[0] == pytest.approx(-0.475) and xs[-1] == pytest.approx(1.475)
     right = max(res.frontiers, key=lambda f: f.goal_x_m)
     assert right.path_cost_m == pytest.approx(1.45, abs=0.1)

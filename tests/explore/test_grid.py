@@ -114,7 +114,9 @@ def test_facing_a_blocked_neighbour_starts_a_search():
 def test_one_unknown_neighbour_on_the_left_rotates_left():
     s = fresh()
     s.step(obs(0.0), MAP, 0.0)
-    for d, (dx, dy) in enumerate(((1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1))):
+    for d, (dx, dy) in enumerate(
+        ((1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1))
+    ):
         if d != 2:  # only the neighbour at +90° (left) stays unexplored
             s.pg.cells[MID + dx, MID + dy] = 1
     out = s.step(obs(0.1), MAP, 0.1)
@@ -122,7 +124,9 @@ def test_one_unknown_neighbour_on_the_left_rotates_left():
     assert out.twist.angular_z == pytest.approx(GC.turn_radps)  # counter-clockwise = left
     s2 = fresh()
     s2.step(obs(0.0), MAP, 0.0)
-    for d, (dx, dy) in enumerate(((1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1))):
+    for d, (dx, dy) in enumerate(
+        ((1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1))
+    ):
         if d != 6:  # only the right one
             s2.pg.cells[MID + dx, MID + dy] = 1
     assert s2.step(obs(0.1), MAP, 0.1).twist.angular_z == pytest.approx(-GC.turn_radps)

@@ -13,7 +13,9 @@ from typing import Any
 def raw_get(port: int, target: str, host: str = "127.0.0.1") -> tuple[int, bytes]:
     """Send `GET target` byte for byte (no client-side normalisation of `..` or `%2e`)."""
     with socket.create_connection((host, port), timeout=5) as s:
-        s.sendall(f"GET {target} HTTP/1.1\r\nHost: {host}:{port}\r\nConnection: close\r\n\r\n".encode())
+        s.sendall(
+            f"GET {target} HTTP/1.1\r\nHost: {host}:{port}\r\nConnection: close\r\n\r\n".encode()
+        )
         data = b""
         while chunk := s.recv(65536):
             data += chunk

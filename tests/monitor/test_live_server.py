@@ -76,7 +76,9 @@ def test_client_joining_mid_run_gets_map_and_whole_path(live: LiveServer) -> Non
     assert kinds[:2] == ["hello", "header"]
     assert "map" in kinds and "path" in kinds
     path = next(r for r in recs if r["type"] == "path")
-    assert path["from"] == 0 and len(path["points"]) >= 45  # 2 m of travel, a point per 4 cm or less
+    assert (
+        path["from"] == 0 and len(path["points"]) >= 45
+    )  # 2 m of travel, a point per 4 cm or less
     frame = recs[-1]
     assert frame["t_s"] == pytest.approx(9.9)
 

@@ -39,7 +39,10 @@ def test_serves_a_recording_until_ctrl_c(tmp_path: Path) -> None:
         rec.on_frame(f)
     rec.close()
     proc = subprocess.Popen(
-        [*CMD, str(tmp_path), "--port", "0"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        [*CMD, str(tmp_path), "--port", "0"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
     )
     try:
         url = None

@@ -45,7 +45,9 @@ def test_bumper_side_for_contact_angle(angle_deg: float, bumper: int) -> None:
     # a cylinder touching the footprint at that bearing from the heading
     yaw = 0.4
     b = yaw + math.radians(angle_deg)
-    cyl = Cylinder(2.0 + (R + 0.2 + 0.0005) * math.cos(b), 2.0 + (R + 0.2 + 0.0005) * math.sin(b), 0.2)
+    cyl = Cylinder(
+        2.0 + (R + 0.2 + 0.0005) * math.cos(b), 2.0 + (R + 0.2 + 0.0005) * math.sin(b), 0.2
+    )
     s = sim(World(4.0, 4.0, (cyl,), Pose2D(2.0, 2.0, yaw)))
     s.reset()
     step = s.step(Twist(0.0, 0.0))
@@ -141,9 +143,7 @@ def test_laser_noise_is_gaussian_with_configured_sigma() -> None:
     world = World(6.0, 6.0, (), Pose2D(3.0, 3.0, 0.0))
     s = Simulator(world, cfg, np.random.default_rng(3))
     s.reset()
-    exact = WorldGeometry.from_world(world).cast(
-        3.0 - 0.087, 3.0, s.laser._offsets, 20.0
-    )
+    exact = WorldGeometry.from_world(world).cast(3.0 - 0.087, 3.0, s.laser._offsets, 20.0)
     errs = np.concatenate([s.step(Twist()).scan.ranges - exact for _ in range(20)])
     assert np.std(errs) == pytest.approx(0.02, rel=0.1)
 
@@ -155,7 +155,9 @@ def _trajectory(seed: int) -> np.ndarray:
     out = []
     for k in range(300):
         st = s.step(Twist(0.2, 0.5 * math.sin(k / 20)))
-        out.append((st.true_pose.x_m, st.true_pose.y_m, st.odom.pose.x_m, np.nansum(st.scan.ranges)))
+        out.append(
+            (st.true_pose.x_m, st.true_pose.y_m, st.odom.pose.x_m, np.nansum(st.scan.ranges))
+        )
     return np.array(out)
 
 

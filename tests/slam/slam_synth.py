@@ -46,7 +46,17 @@ def scan_at(pose: Pose2D, stamp: float, beams: int = 181, fov: float = math.pi, 
 
 def path(n: int) -> list[Pose2D]:
     """A loop through the room (n poses, ~0.13 m apart); it turns on the spot at the corners."""
-    way = [(0.0, 0.0), (3.3, 0.0), (3.3, 3.0), (5.8, 3.0), (5.8, 0.5), (3.3, 0.3), (0.5, 0.3), (0.5, 3.5), (1.2, 4.0)]
+    way = [
+        (0.0, 0.0),
+        (3.3, 0.0),
+        (3.3, 3.0),
+        (5.8, 3.0),
+        (5.8, 0.5),
+        (3.3, 0.3),
+        (0.5, 0.3),
+        (0.5, 3.5),
+        (1.2, 4.0),
+    ]
     poses: list[tuple[float, float, float]] = [(0.0, 0.0, 0.0)]
     yaw = 0.0
     for (x0, y0), (x1, y1) in zip(way, way[1:], strict=False):
@@ -67,7 +77,9 @@ def drifting_odometry(truth: list[Pose2D], yaw_bias: float, scale: float) -> lis
     for a, b in zip(truth, truth[1:], strict=False):
         d = b.relative_to(a)
         dist = math.hypot(d.x_m, d.y_m)
-        out.append(out[-1].compose(Pose2D(d.x_m * scale, d.y_m * scale, d.yaw_rad + yaw_bias * dist)))
+        out.append(
+            out[-1].compose(Pose2D(d.x_m * scale, d.y_m * scale, d.yaw_rad + yaw_bias * dist))
+        )
     return out
 
 

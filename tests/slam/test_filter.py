@@ -73,7 +73,15 @@ def test_narrow_kinect_scans_with_nan_outside_range() -> None:
 def test_all_nan_and_empty_scans_change_nothing() -> None:
     pf = ParticleFilter(CFG, np.random.default_rng(0), Pose2D())
     s = scan_at(Pose2D(), 0.0)
-    nan = type(s)(0.0, s.angle_min, s.angle_max, s.angle_increment, 0.1, 20.0, np.full(181, np.nan, np.float32))
+    nan = type(s)(
+        0.0,
+        s.angle_min,
+        s.angle_max,
+        s.angle_increment,
+        0.1,
+        20.0,
+        np.full(181, np.nan, np.float32),
+    )
     assert not pf.step(Pose2D(), nan)  # no map can start from a blind scan
     assert pf.step(Pose2D(), s)
     v = pf.map_version

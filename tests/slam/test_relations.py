@@ -10,7 +10,9 @@ from mazebot.slam.relations import parse_relations, relation_error
 def _rel(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     c, s = np.cos(a[2]), np.sin(a[2])
     dx, dy = b[0] - a[0], b[1] - a[1]
-    return np.array([c * dx + s * dy, -s * dx + c * dy, (b[2] - a[2] + np.pi) % (2 * np.pi) - np.pi])
+    return np.array(
+        [c * dx + s * dy, -s * dx + c * dy, (b[2] - a[2] + np.pi) % (2 * np.pi) - np.pi]
+    )
 
 
 def _trajectory(n: int = 50) -> tuple[np.ndarray, np.ndarray]:

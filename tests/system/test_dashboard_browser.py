@@ -140,6 +140,7 @@ def test_live_page_follows_a_simulated_run(browser_page: Any, tmp_path: Path) ->
             shutil.copy(shot, REPO / "docs" / "dashboard.png")
         run.join(60)
         assert result and result[0].measures["collisions"] >= 1
+        live.close()  # what `mazebot run` does at the end: the page hears "end"
         page.wait_for_function("() => window.__mazebot.ended === true", timeout=10000)
         assert page.errors == []  # type: ignore[attr-defined]
     finally:
@@ -161,7 +162,9 @@ def test_replay_page_pauses_and_seeks(browser_page: Any, tmp_path: Path) -> None
         page.wait_for_function("() => window.__mazebot.frames > 3", timeout=15000)
         assert page.is_visible("#replay")
         page.click("#play")  # it starts playing: this pauses
-        page.wait_for_function("() => window.__mazebot.playback && !window.__mazebot.playback.playing")
+        page.wait_for_function(
+            "() => window.__mazebot.playback && !window.__mazebot.playback.playing"
+        )
         page.evaluate(
             """() => { const s = document.getElementById("seek"); s.value = "30";
                       s.dispatchEvent(new Event("input")); s.dispatchEvent(new Event("change")); }"""

@@ -46,7 +46,9 @@ def test_run_writes_every_output(tmp_path: Path) -> None:
     assert (grid.data == 0).sum() > 100
     traj = np.loadtxt(out / "trajectory.csv", delimiter=",", skiprows=1)
     assert traj.shape[1] == 14 and len(traj) >= 600
-    assert "world" in (out / "world.yaml").read_text() or "arena" in (out / "world.yaml").read_text()
+    assert (
+        "world" in (out / "world.yaml").read_text() or "arena" in (out / "world.yaml").read_text()
+    )
 
 
 def test_run_takes_a_gazebo_world_directly(tmp_path: Path, gazebo_worlds: list[Path]) -> None:
