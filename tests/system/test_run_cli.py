@@ -97,3 +97,17 @@ def test_same_seed_same_run() -> None:
     assert np.array_equal(a.trajectory, b.trajectory)
     assert np.array_equal(a.grid.data, b.grid.data)
     assert not np.array_equal(a.trajectory, c.trajectory)
+
+
+def test_start_option_places_the_robot_or_explains_why_not(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    p = run("run", "--seed", "1", "--start", "2.0,0.4,90", "--time", "2", "--strategy", "wander",
+            "--out", str(out), "--quiet", cwd=tmp_path)  # fmt: skip
+    if p.returncode == 0:
+        assert "yaw_deg: 90" in (out / "world.yaml").read_text()
+    else:  # seed 1's maze has something there: then the message says so
+        assert p.returncode == 2 and "--start" in p.stderr
+    p = run("run", "--seed", "1", "--start", "0.05,0.05,0", "--out", str(out), cwd=tmp_path)
+    assert p.returncode == 2 and "overlaps" in p.stderr
+    p = run("run", "--seed", "1", "--start", "nonsense", "--out", str(out), cwd=tmp_path)
+    assert p.returncode == 2 and "x,y,yaw_deg" in p.stderr

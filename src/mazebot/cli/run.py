@@ -21,6 +21,7 @@ from mazebot.config import MazebotConfig, load_config
 from mazebot.errors import ConfigError
 from mazebot.explore.base import best_strategy, strategy_names
 from mazebot.mapping.base import mapper_names
+from mazebot.msgs import Pose2D
 from mazebot.runner import Episode, RunSpec, run_episode
 from mazebot.world.model import World
 
@@ -32,15 +33,37 @@ def default_mapper() -> str:
     return "slam" if "slam" in mapper_names() else DEFAULT_MAPPER
 
 
-def resolve_world(world_path: Path | None, seed: int) -> World:
+def parse_start(text: str | None) -> Pose2D | None:
+    """`--start x,y,yaw_deg` → a pose (validated against the world by the caller)."""
+    if text is None:
+        return None
+    from mazebot.world.io import pose_from_deg
+
+    try:
+        x, y, yaw = (float(v) for v in text.split(","))
+    except ValueError:
+        raise ConfigError(
+            f"--start: expected 'x,y,yaw_deg' in metres and degrees, got '{text}'"
+        ) from None
+    return pose_from_deg(x, y, yaw)
+
+
+def resolve_world(world_path: Path | None, seed: int, start: Pose2D | None = None) -> World:
     """The world to run: a file (its start, or a seeded random start) or a seeded random maze."""
     from mazebot.errors import WorldError
     from mazebot.world.io import load_world
     from mazebot.world.random_maze import random_start, random_world
 
-    if world_path is None:
-        return random_world(seed)
-    world = load_world(world_path)
+    world = random_world(seed) if world_path is None else load_world(world_path)
+    if start is not None:
+        from mazebot.world.footprint import start_fits
+
+        if not start_fits(world, start):
+            raise WorldError(
+                f"--start: the robot (radius 0.178 m) at ({start.x_m}, {start.y_m}) overlaps an "
+                f"obstacle or a wall of {world.name}; pick a free place"
+            )
+        return world.with_start(start)
     if world.start is None:
         start = random_start(world, np.random.default_rng(seed))
         if start is None:
@@ -56,6 +79,7 @@ def build_spec(
     mapper: str | None,
     time_s: float | None,
     config_path: Path | None,
+    start: str | None = None,
 ) -> RunSpec:
     config: MazebotConfig = load_config(config_path)
     seed = secrets.randbelow(2**31) if seed is None else seed
@@ -74,7 +98,8 @@ def build_spec(
         )
     if time_s is not None and time_s <= 0:
         raise ConfigError(f"--time: must be positive seconds of robot time, got {time_s}")
-    return RunSpec(resolve_world(world, seed), config, strategy, mapper, seed, time_s)
+    world_ = resolve_world(world, seed, parse_start(start))
+    return RunSpec(world_, config, strategy, mapper, seed, time_s)
 
 
 def default_out(seed: int) -> Path:
@@ -134,6 +159,7 @@ def register(app: typer.Typer) -> None:
             Path | None, typer.Option(help="world file (.yaml or Gazebo .world)")
         ] = None,
         seed: Annotated[int | None, typer.Option(help="seed: random maze, start and noise")] = None,
+        start: Annotated[str | None, typer.Option(help="start pose 'x,y,yaw_deg'")] = None,
         strategy: Annotated[str | None, typer.Option(help="grid | wall | wander | ...")] = None,
         mapper: Annotated[str | None, typer.Option(help="slam | odom | truth")] = None,
         time: Annotated[float | None, typer.Option("--time", help="robot seconds (480)")] = None,
@@ -147,7 +173,7 @@ def register(app: typer.Typer) -> None:
         quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
     ) -> None:
         """Explore a maze in the simulator and write the map and the measures."""
-        spec = build_spec(world, seed, strategy, mapper, time, config)
+        spec = build_spec(world, seed, strategy, mapper, time, config, start)
         out_dir = out or default_out(spec.seed)
         sinks: list[Any] = []
         pace = 1.0 if realtime else 0.0

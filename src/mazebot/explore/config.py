@@ -70,7 +70,7 @@ class WallConfig(BaseModel):
         0.45, gt=0, description="right yaw-rate limit while following (no tight spins), rad/s"
     )
     front_stop_m: float = Field(0.55, gt=0, description="corridor length that must be clear, m")
-    side_margin_m: float = Field(0.06, ge=0, description="corridor half-width beyond radius, m")
+    side_margin_m: float = Field(0.02, ge=0, description="corridor half-width beyond radius, m")
     lookahead_s: float = Field(1.0, gt=0, description="heading wanted = yaw rate × this, s")
     lost_m: float = Field(1.0, gt=0, description="no wall on the right within this: lost, m")
     search_radius_m: float = Field(0.6, gt=0, description="arc radius when looking for a wall")
