@@ -128,8 +128,10 @@ class WallFollower:
             ang = np.arctan2(pts[:, 1], pts[:, 0])
             right = (ang <= -math.radians(20)) & (ang >= -math.radians(120))
             if np.any(right):
-                i = int(np.argmin(np.where(right, d, np.inf)))
-                d_r, b_r = float(d[i]), float(ang[i])
+                d_r = float(np.min(d[right]))
+                # the bearing of the nearest stretch of surface (not one cell: no jitter)
+                near = right & (d <= d_r + 0.04)
+                b_r = float(np.arctan2(np.mean(np.sin(ang[near])), np.mean(np.cos(ang[near]))))
             left = (ang >= math.radians(20)) & (ang <= math.radians(160))
             if np.any(left):
                 d_l = float(np.min(d[left]))
