@@ -1,6 +1,6 @@
 # mazebot — the two commands of the README:
 #   make run    set up and run `mazebot run` on a random contest maze
-#   make test   set up (Python packages, Debian's Chromium) and run lint + the whole test suite
+#   make test   set up (Python packages; Debian's Chromium and ROS 1) and run lint + all tests
 # Everything the tests need is installed here; .ci/run calls `make test`.
 
 PYTHON ?= python3
@@ -18,11 +18,16 @@ $(STAMP): pyproject.toml
 
 setup: $(STAMP)
 
-# Debian packages for the browser tests (headless Chromium, driven by Playwright).
+# Debian packages for the real-component tests: headless Chromium (dashboard, via Playwright)
+# and ROS 1 (roscore, rospy and the message packages the nodes speak).
+DEBS := chromium fonts-dejavu-core ros-core python3-rospy python3-sensor-msgs python3-nav-msgs python3-geometry-msgs
+
 system-deps:
-	@if [ ! -x /usr/bin/chromium ]; then \
+	@missing=$$(for p in $(DEBS); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
 	  SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
-	  $$SUDO apt-get update -q && $$SUDO DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium fonts-dejavu-core; \
+	  echo "installing Debian packages:" $$missing; \
+	  $$SUDO apt-get update -q && $$SUDO DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $$missing; \
 	fi
 
 run: setup

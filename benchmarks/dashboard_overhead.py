@@ -43,16 +43,17 @@ async def main():
     counts = {}
     async with websockets.connect(sys.argv[1], max_size=None, max_queue=None) as ws:
         async for text in ws:
-            kind = json.loads(text)["type"]
-            counts[kind] = counts.get(kind, 0) + 1
-            if kind == "end":
+            kinds = [json.loads(line)["type"] for line in text.split("\n") if line]
+            for kind in kinds:
+                counts[kind] = counts.get(kind, 0) + 1
+            if "end" in kinds:
                 break
     print(json.dumps(counts), flush=True)
 asyncio.run(main())
 """
 
 
-def run_variant(spec: RunSpec, variant: str) -> tuple[float, dict[str, int]]:
+def run_variant(spec: RunSpec, variant: str) -> tuple[float, float, dict[str, int]]:
     with tempfile.TemporaryDirectory() as tmp:
         sinks: list = []
         live = client = None
@@ -71,18 +72,18 @@ def run_variant(spec: RunSpec, variant: str) -> tuple[float, dict[str, int]]:
                     raise RuntimeError("the benchmark client did not connect")
                 time.sleep(0.05)
             sinks.append(live)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         run_episode(spec, sinks=sinks, realtime=False)
         for s in sinks:
             s.close()
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         counts: dict[str, int] = {}
         if client is not None:
             out, _ = client.communicate(timeout=60)
             import json
 
             counts = json.loads(out.strip().splitlines()[-1])
-        return wall, counts
+        return wall, cpu, counts
 
 
 def main() -> None:
@@ -98,21 +99,26 @@ def main() -> None:
     spec = RunSpec(world, strategy=args.strategy, mapper=args.mapper, seed=args.seed,
                    time_s=args.time)  # fmt: skip
     walls: dict[str, list[float]] = {"bare": [], "recorder": [], "live": []}
+    cpus: dict[str, list[float]] = {k: [] for k in walls}
     for rep in range(args.reps):
         for variant in walls:
-            wall, counts = run_variant(spec, variant)
+            wall, cpu, counts = run_variant(spec, variant)
             walls[variant].append(wall)
+            cpus[variant].append(cpu)
             extra = f"  client got {counts}" if counts else ""
-            print(f"rep {rep + 1} {variant:8s}: {wall:6.2f} s wall{extra}", flush=True)
+            print(f"rep {rep + 1} {variant:8s}: {wall:6.2f} s wall, {cpu:6.2f} s cpu{extra}", flush=True)
     med = {k: statistics.median(v) for k, v in walls.items()}
+    cmed = {k: statistics.median(v) for k, v in cpus.items()}
     print(f"\n{platform.node()} {os.cpu_count()} cores, python {platform.python_version()}, "
           f"load average {os.getloadavg()[0]:.1f}")  # fmt: skip
     print(f"{args.strategy}/{args.mapper}, seed {args.seed}, {args.time:.0f} s runs, "
-          f"{args.reps} reps, medians:")  # fmt: skip
-    for k, v in med.items():
-        print(f"  {k:8s} {v:6.2f} s")
-    print(f"recorder vs bare: {100 * (med['recorder'] / med['bare'] - 1):+.1f} %")
-    print(f"live vs recorder: {100 * (med['live'] / med['recorder'] - 1):+.1f} %  (budget +10 %)")
+          f"{args.reps} reps, medians (wall / cpu of this process, server thread included):")  # fmt: skip
+    for k in walls:
+        print(f"  {k:8s} {med[k]:6.2f} s wall  {cmed[k]:6.2f} s cpu")
+    for a, b in (("recorder", "bare"), ("live", "recorder")):
+        print(f"{a} vs {b}: wall {100 * (med[a] / med[b] - 1):+.1f} %, "
+              f"cpu {100 * (cmed[a] / cmed[b] - 1):+.1f} %")
+    print("budget: live vs recorder ≤ +10 % wall")
 
 
 if __name__ == "__main__":

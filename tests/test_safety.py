@@ -48,7 +48,7 @@ def with_box(grid: OccupancyGrid, x0: float, x1: float, y0: float, y1: float) ->
 def obs(
     t_s: float,
     pose: Pose2D = Pose2D(),
-    scan: LaserScan | None | str = "auto",
+    scan: LaserScan | str | None = "auto",
     new: bool = True,
     bumpers: tuple[bool, bool, bool] = (False, False, False),
     v_mps: float = 0.0,

@@ -18,15 +18,13 @@ from typing import Any
 
 import numpy as np
 
+from mazebot.brain import Brain
 from mazebot.config import MazebotConfig
 from mazebot.eval.measures import map_measures
 from mazebot.eval.trajectory import ate_rmse, stuck_spans, t_reach
 from mazebot.eval.truth import GroundTruth
-from mazebot.explore.base import Observation, make_strategy
-from mazebot.mapping.base import make_mapper
 from mazebot.mapping.grid import OccupancyGrid
-from mazebot.msgs import BumperEvent, LaserScan, Pose2D, Twist
-from mazebot.safety import Governor
+from mazebot.msgs import BumperEvent, Pose2D, Twist
 from mazebot.sim.simulator import SimStep, Simulator
 from mazebot.telemetry import Frame, FrameSink
 from mazebot.world.model import World
@@ -75,11 +73,10 @@ class Episode:
         ss = np.random.SeedSequence(spec.seed)
         sim_rng, map_rng, strat_rng = (np.random.default_rng(s) for s in ss.spawn(3))
         self.sim = Simulator(spec.world, cfg, sim_rng)
-        self.mapper = make_mapper(spec.mapper, cfg, map_rng)
-        self.strategy = make_strategy(spec.strategy)
-        self.strategy.reset(cfg, strat_rng)
-        self.governor = Governor(cfg)
-        self.governor.reset()
+        self.brain = Brain(cfg, spec.strategy, spec.mapper, map_rng, strat_rng)
+        self.mapper, self.strategy, self.governor = (
+            self.brain.mapper, self.brain.strategy, self.brain.governor,
+        )  # fmt: skip
         assert spec.world.start is not None
         self.start = spec.world.start
         self.truth = GroundTruth(spec.world, self.start)
@@ -91,13 +88,12 @@ class Episode:
         self.done = False
         self.coverage = 0.0
         self._last: SimStep = self.sim.reset()
-        self._scan: LaserScan | None = self._last.scan
-        self._est = self._update_mapper(self._last)
+        self._est = self._sense(self._last)
         self._next_series_s = 0.0
 
-    def _update_mapper(self, st: SimStep) -> Pose2D:
-        truth = st.true_pose.relative_to(self.start) if self.mapper.needs_truth else None
-        return self.mapper.update(st.odom, st.scan, truth)
+    def _sense(self, st: SimStep) -> Pose2D:
+        truth = st.true_pose.relative_to(self.start) if self.brain.needs_truth else None
+        return self.brain.sense(st.odom, st.scan, truth)
 
     @property
     def t_s(self) -> float:
@@ -105,14 +101,12 @@ class Episode:
 
     def step(self) -> Frame:
         """Decide at the current tick, act for one tick; returns the frame of the decision."""
-        st, cfg = self._last, self.spec.config
-        grid = self.mapper.grid()
+        st = self._last
         if st.t_s + 1e-9 >= self._next_series_s:
-            self._record_series(st.t_s, grid)
+            self._record_series(st.t_s, self.mapper.grid())
             self._next_series_s += 1.0
-        obs = Observation(st.t_s, st.odom, self._scan, st.scan is not None, st.bumpers, self._est)
-        out = self.strategy.step(obs, grid, st.t_s)
-        gov = self.governor.step(obs, grid, out.twist, st.t_s)
+        d = self.brain.decide(st.t_s, st.odom, st.bumpers)
+        grid, out, gov = d.grid, d.output, d.governor
         frame = Frame(
             t_s=st.t_s,
             time_limit_s=self.spec.duration_s,
@@ -121,8 +115,8 @@ class Episode:
             cmd=gov.twist,
             desired=out.twist,
             velocity=st.odom.twist,
-            scan=self._scan,
-            scan_is_new=st.scan is not None,
+            scan=d.obs.scan,
+            scan_is_new=d.obs.scan_is_new,
             bumpers=st.bumpers,
             strategy=self.spec.strategy,
             status=out.status,
@@ -143,11 +137,8 @@ class Episode:
         self.collisions += sum(1 for e in nxt.bumper_events if e.state == BumperEvent.PRESSED)
         self.violations += int(nxt.violation)
         self.max_penetration_m = max(self.max_penetration_m, nxt.penetration_m)
-        if nxt.scan is not None:
-            self._scan = nxt.scan
-        self._est = self._update_mapper(nxt)
+        self._est = self._sense(nxt)
         self._last = nxt
-        _ = cfg
         return frame
 
     def _row(self, st: SimStep, cmd: Twist) -> tuple[float, ...]:

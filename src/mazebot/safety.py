@@ -147,9 +147,7 @@ class Governor:
             if step_m > sc.odom_jump_m:
                 self._jump_until_s = t_s + sc.odom_jump_hold_s
                 self._last_odom = p
-                return self._stop(
-                    "odom_jump", f"odometry jumped {step_m:.2f} m in one tick", tele
-                )
+                return self._stop("odom_jump", f"odometry jumped {step_m:.2f} m in one tick", tele)
         self._last_odom = p
         if t_s < self._jump_until_s:
             return self._stop("odom_jump", "holding after an odometry jump", tele)

@@ -27,14 +27,21 @@ def raw_get(port: int, target: str, host: str = "127.0.0.1") -> tuple[int, bytes
 async def collect(
     ws: Any, until: Callable[[dict[str, Any]], bool], timeout_s: float = 10.0
 ) -> list[dict[str, Any]]:
-    """Read records from a websocket until `until(record)` holds (inclusive)."""
+    """Read records from a websocket until `until(record)` holds (inclusive). A message may
+    hold several records as JSON lines (the live server batches them)."""
     out: list[dict[str, Any]] = []
     deadline = time.monotonic() + timeout_s
+    pending: list[dict[str, Any]] = getattr(ws, "_mazebot_pending", [])
+    ws._mazebot_pending = pending  # records of a batch beyond the one that satisfied `until`
     while True:
-        left = deadline - time.monotonic()
-        if left <= 0:
-            raise AssertionError(f"timed out; got types {[r['type'] for r in out][-20:]}")
-        rec = json.loads(await asyncio.wait_for(ws.recv(), left))
+        if not pending:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise TimeoutError(f"timed out; got types {[r['type'] for r in out][-20:]}")
+            text = await asyncio.wait_for(ws.recv(), left)
+            pending.extend(json.loads(line) for line in text.split("\n") if line)
+            continue
+        rec = pending.pop(0)
         out.append(rec)
         if until(rec):
             return out

@@ -142,3 +142,24 @@ def test_recorder_cost_stays_small_per_frame(tmp_path: Path) -> None:
     frame_lines = [x for x, r in zip(lines, recs, strict=True) if r["type"] == "frame"]
     assert max(len(x) for x in frame_lines) < 4000
     assert all(not math.isnan(r["t_s"]) for r in recs if r["type"] == "frame")
+
+
+def test_encode_text_equals_the_plain_encoding_frame_by_frame() -> None:
+    fast, plain = FrameEncoder(), FrameEncoder()
+    for f in synthetic_frames(120):  # the perception grid changes every 10 ticks
+        fast.observe(f)
+        plain.observe(f)
+        a = _strict(fast.encode_text(f, include_scan=True))
+        b = _strict(dumps(plain.encode(f, include_scan=True)))
+        assert a == b
+
+
+def test_a_list_mutated_in_place_is_not_served_stale() -> None:
+    frames = list(synthetic_frames(2))
+    shared = [[0] * 10 for _ in range(10)]
+    enc = FrameEncoder()
+    for k, f in enumerate(frames):
+        shared[0][0] = k  # the same object, changed between ticks
+        f.strategy_state["perception_grid"] = shared
+        out = _strict(enc.encode_text(f, include_scan=False))
+        assert out["strategy_state"]["perception_grid"][0][0] == k

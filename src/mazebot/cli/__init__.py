@@ -22,9 +22,9 @@ app = typer.Typer(
 
 
 def _register() -> None:
-    from mazebot.cli import monitor, run, slam, world
+    from mazebot.cli import monitor, ros, run, slam, world
 
-    for mod in (run, world, slam, monitor):
+    for mod in (run, world, slam, monitor, ros):
         mod.register(app)
 
 

@@ -72,6 +72,23 @@ def resolve_world(world_path: Path | None, seed: int, start: Pose2D | None = Non
     return world
 
 
+def check_names(strategy: str | None, mapper: str | None) -> tuple[str, str]:
+    """Defaults and validation of --strategy and --mapper (one-line errors)."""
+    from mazebot.errors import did_you_mean
+    from mazebot.explore.base import make_strategy
+
+    strategy = strategy or best_strategy()
+    if strategy not in strategy_names():
+        make_strategy(strategy)  # raises the one-line error
+    mapper = mapper or default_mapper()
+    if mapper not in mapper_names():
+        raise ConfigError(
+            f"--mapper: unknown mapper '{mapper}'{did_you_mean(mapper, mapper_names())}; "
+            f"choose one of {', '.join(mapper_names())}"
+        )
+    return strategy, mapper
+
+
 def build_spec(
     world: Path | None,
     seed: int | None,
@@ -83,19 +100,7 @@ def build_spec(
 ) -> RunSpec:
     config: MazebotConfig = load_config(config_path)
     seed = secrets.randbelow(2**31) if seed is None else seed
-    strategy = strategy or best_strategy()
-    if strategy not in strategy_names():
-        from mazebot.explore.base import make_strategy
-
-        make_strategy(strategy)  # raises the one-line error
-    mapper = mapper or default_mapper()
-    if mapper not in mapper_names():
-        from mazebot.errors import did_you_mean
-
-        raise ConfigError(
-            f"--mapper: unknown mapper '{mapper}'{did_you_mean(mapper, mapper_names())}; "
-            f"choose one of {', '.join(mapper_names())}"
-        )
+    strategy, mapper = check_names(strategy, mapper)
     if time_s is not None and time_s <= 0:
         raise ConfigError(f"--time: must be positive seconds of robot time, got {time_s}")
     world_ = resolve_world(world, seed, parse_start(start))

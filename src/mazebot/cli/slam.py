@@ -32,7 +32,9 @@ def read_log(path: Path, scan_topic: str, odom_topic: str):  # -> RecordedLog
         with path.open("rb") as fh:
             head = fh.read(len(ROS_BAG_MAGIC))
     except OSError as err:
-        raise BagError(f"{path}: cannot open ({err.strerror}); pass a ROS 1 bag or a CARMEN log") from None
+        raise BagError(
+            f"{path}: cannot open ({err.strerror}); pass a ROS 1 bag or a CARMEN log"
+        ) from None
     if head == ROS_BAG_MAGIC or path.suffix == ".bag":
         return read_bag(path, scan_topic, odom_topic)
     return read_carmen(path)
@@ -54,7 +56,9 @@ def slam_cmd(
     file: Path = typer.Argument(..., help="ROS 1 bag (/scan + /odom) or CARMEN log."),
     out: Path = typer.Option(Path("slam-out"), "--out", help="Output directory."),
     relations: Path | None = typer.Option(None, "--relations", help="Kümmerle relations file."),
-    particles: int | None = typer.Option(None, "--particles", min=1, help="Particles (default: config)."),
+    particles: int | None = typer.Option(
+        None, "--particles", min=1, help="Particles (default: config)."
+    ),
     scan_topic: str = typer.Option("/scan", "--scan-topic", help="LaserScan topic of the bag."),
     odom_topic: str = typer.Option("/odom", "--odom-topic", help="Odometry topic of the bag."),
     config: Path | None = typer.Option(None, "--config", help="YAML config (section 'slam:')."),
@@ -63,7 +67,14 @@ def slam_cmd(
 ) -> None:
     """Map a recorded log with mazebot's particle-filter SLAM."""
     from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
 
     from mazebot.atomic import atomic_write_bytes, atomic_write_text
     from mazebot.config import load_config
@@ -74,7 +85,9 @@ def slam_cmd(
 
     t0 = time.perf_counter()
     cfg = load_config(config)
-    slam_cfg = cfg.slam if particles is None else cfg.slam.model_copy(update={"particles": particles})
+    slam_cfg = (
+        cfg.slam if particles is None else cfg.slam.model_copy(update={"particles": particles})
+    )
     rel = load_relations(relations) if relations is not None else None
     log = read_log(file, scan_topic, odom_topic)
     console = Console(stderr=True)
@@ -85,7 +98,9 @@ def slam_cmd(
         TextColumn("[bold]slam[/] {task.fields[name]}"),
         BarColumn(),
         MofNCompleteColumn(),
-        TextColumn("scans · {task.fields[steps]} updates · {task.fields[res]} resamples · {task.fields[mb]} MB"),
+        TextColumn(
+            "scans · {task.fields[steps]} updates · {task.fields[res]} resamples · {task.fields[mb]} MB"
+        ),
         TimeElapsedColumn(),
         TimeRemainingColumn(),
         console=console,
@@ -95,7 +110,9 @@ def slam_cmd(
         task = progress.add_task("slam", total=len(log.scans), name=file.name, steps=0, res=0, mb=0)
 
         def tick(done: int, total: int, pf) -> None:  # noqa: ANN001
-            progress.update(task, completed=done, steps=pf.steps, res=pf.resamples, mb=pf.pool.nbytes >> 20)
+            progress.update(
+                task, completed=done, steps=pf.steps, res=pf.resamples, mb=pf.pool.nbytes >> 20
+            )
 
         result = run_log(log, slam_cfg, np.random.default_rng(seed), mount, progress=tick)
     wall_s = time.perf_counter() - t0
@@ -105,10 +122,15 @@ def slam_cmd(
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
-        raise ConfigError(f"{out}: --out: cannot create the directory ({e.strerror}); pick another") from None
+        raise ConfigError(
+            f"{out}: --out: cannot create the directory ({e.strerror}); pick another"
+        ) from None
     write_map(result.grid, out)
     atomic_write_bytes(out / "map.png", _png(result.grid))
-    lines = [f"{t:.6f} {x:.4f} {y:.4f} {a:.5f}" for t, (x, y, a) in zip(result.stamps_s, result.poses, strict=True)]
+    lines = [
+        f"{t:.6f} {x:.4f} {y:.4f} {a:.5f}"
+        for t, (x, y, a) in zip(result.stamps_s, result.poses, strict=True)
+    ]
     atomic_write_text(out / "poses.txt", "\n".join(lines) + "\n")
     report = {
         "input": str(file),
@@ -124,7 +146,10 @@ def slam_cmd(
         "warnings": list(result.warnings),
     }
     if err is not None:
-        report["relations"] = {"file": str(relations), **{k: getattr(err, k) for k in err.__slots__}}
+        report["relations"] = {
+            "file": str(relations),
+            **{k: getattr(err, k) for k in err.__slots__},
+        }
     atomic_write_text(out / "slam.json", json.dumps(report, indent=2) + "\n")
     typer.echo(
         f"wrote {out}/map.pgm, map.yaml, map.png, poses.txt, slam.json: {len(result.stamps_s)} scans, "

@@ -186,13 +186,17 @@ class WallFollower:
             self._set("turn", t_s)
 
         cooldown = t_s - self.last_escape_s > c.progress_window_s
-        if self.mode not in ("escape", "leave") and cooldown and (
-            stalled or (looped and self.mode == "follow")
+        if (
+            self.mode not in ("escape", "leave")
+            and cooldown
+            and (stalled or (looped and self.mode == "follow"))
         ):
             self.last_escape_s = t_s
             self.history.clear()
             self.escape_yaw = yaw + self._longest_heading(pts)
-            self._set("escape", t_s, "no progress: escape" if stalled else "loop closed: leave wall")
+            self._set(
+                "escape", t_s, "no progress: escape" if stalled else "loop closed: leave wall"
+            )
         if self.mode == "escape":
             err = math.remainder(self.escape_yaw - yaw, 2 * math.pi)
             if abs(err) > math.radians(8) and t_s - self.mode_since_s < c.escape_s:

@@ -2,11 +2,12 @@
 
 `on_frame` runs in the simulation thread and never blocks: it updates the running counts and,
 at most `max_rate_hz` times a second of wall time, serialises the frame once (and the map, only
-when `map_version` changed since the last one sent) and hands the text to the server's asyncio
-loop with `call_soon_threadsafe`. Each client has newest-wins slots, not a queue: its sender
-sends the latest map if it has not seen that version, the path points it lacks, and the
-latest frame; frames a slow or stalled client could not take are dropped for that client only,
-so the run never waits and memory stays bounded. Clients may connect and leave at any time; a
+when `map_version` changed since the last one sent, at most `map_rate_hz` times a second) and
+hands the text to the server's asyncio loop with `call_soon_threadsafe`. Each client has
+newest-wins slots, not a queue: its sender sends the latest map if it has not seen that
+version, the path points it lacks, and the latest frame, together as one WebSocket message of
+JSON lines (records separated by "\n"); frames a slow or stalled client could not take are
+dropped for that client only, so the run never waits and memory stays bounded. Clients may connect and leave at any time; a
 new client first gets the current map, the whole path so far and the latest frame.
 """
 
@@ -56,10 +57,13 @@ class LiveServer:
         host: str = "127.0.0.1",
         port: int = 8765,
         *,
-        max_rate_hz: float = 50.0,
+        max_rate_hz: float = 30.0,
+        map_rate_hz: float = 10.0,
         keep_open: bool = False,
     ) -> None:
         self._min_interval_s = 1.0 / max_rate_hz if max_rate_hz > 0 else 0.0
+        self._map_interval_s = 1.0 / map_rate_hz if map_rate_hz > 0 else 0.0
+        self._last_map_emit = -math.inf
         self._keep_open = keep_open
         # simulation-thread state
         self._encoder = FrameEncoder()
@@ -125,21 +129,22 @@ class LiveServer:
         now = time.monotonic()
         if now - self._last_emit >= self._min_interval_s:
             self._last_emit = now
-            self._emit(frame)
+            self._emit(frame, map_due=now - self._last_map_emit >= self._map_interval_s)
 
-    def _emit(self, frame: Frame) -> None:
+    def _emit(self, frame: Frame, map_due: bool = True) -> None:
         header = None
         if not self._header_sent:
             header = dumps(header_record(frame))
             self._header_sent = True
         map_msg = None
-        if frame.map_version != self._sent_map_version:
+        if map_due and frame.map_version != self._sent_map_version:
             map_msg = dumps(encode_map(frame.grid, frame.map_version, frame.t_s))
             self._sent_map_version = frame.map_version
+            self._last_map_emit = time.monotonic()
         latched = (self._latch[0], self._latch[1], self._latch[2])
         self._latch = [False, False, False]
         # the latest scan rides with every frame sent, so a client joining late draws it at once
-        frame_msg = dumps(self._encoder.encode(frame, include_scan=True, bumpers=latched))
+        frame_msg = self._encoder.encode_text(frame, include_scan=True, bumpers=latched)
         path, self._pending_path = self._pending_path, []
         self._server.call_soon(
             self._publish, header, map_msg, frame.map_version, frame_msg, path, False
@@ -192,29 +197,32 @@ class LiveServer:
             client.wake.set()
 
     async def _sender(self, ws: WebSocket, client: _Client) -> None:
+        """Send what the client lacks, as one WebSocket message of JSON lines per wake-up."""
         while True:
             await client.wake.wait()
             client.wake.clear()
+            batch: list[str] = []
             if self._header is not None and not client.header_sent:
-                await ws.send_text(self._header)
+                batch.append(self._header)
                 client.header_sent = True
             if self._map_msg is not None and client.map_version != self._map_version:
-                version, msg = self._map_version, self._map_msg
-                await ws.send_text(msg)
-                client.map_version = version
+                batch.append(self._map_msg)
+                client.map_version = self._map_version
             if len(self._path) > client.path_n:
                 start, pts = client.path_n, self._path[client.path_n :]
-                await ws.send_text(dumps({"type": "path", "from": start, "points": pts}))
+                batch.append(dumps({"type": "path", "from": start, "points": pts}))
                 client.path_n = start + len(pts)
             if self._frame_msg is not None and client.frame_seq != self._frame_seq:
-                seq, msg = self._frame_seq, self._frame_msg
+                seq = self._frame_seq
                 client.dropped += max(0, seq - client.frame_seq - 1)
-                await ws.send_text(msg)
+                batch.append(self._frame_msg)
                 client.frame_seq = seq
                 client.sent += 1
             if self._ended and not client.end_sent and client.frame_seq == self._frame_seq:
-                await ws.send_text(dumps({"type": "end"}))
+                batch.append(dumps({"type": "end"}))
                 client.end_sent = True
+            if batch:
+                await ws.send_text("\n".join(batch))
 
     async def _handle_ws(self, ws: WebSocket) -> None:
         await ws.accept()

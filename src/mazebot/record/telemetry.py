@@ -173,6 +173,7 @@ class FrameEncoder:
         self.bumps = 0
         self.violation_ticks: int | None = None
         self._prev_bumpers = (False, False, False)
+        self._big: dict[str, tuple[Any, str]] = {}  # key -> (the list last seen, its JSON)
 
     def observe(self, frame: Frame) -> None:
         b = frame.bumpers
@@ -220,6 +221,52 @@ class FrameEncoder:
         }
 
 
+    def encode_text(
+        self,
+        frame: Frame,
+        *,
+        include_scan: bool,
+        bumpers: tuple[bool, bool, bool] | None = None,
+    ) -> str:
+        """`dumps(encode(...))`, faster: the JSON of a large list in `strategy_state` (the
+        perception grid, a frontier list) is reused while the strategy sends an equal list."""
+        rec = self.encode(frame, include_scan=include_scan, bumpers=bumpers)
+        state = frame.strategy_state
+        spliced: list[tuple[str, str]] = []
+        if state:
+            slim: dict[str, Any] | None = None
+            for key, value in state.items():
+                if not (isinstance(value, list) and len(value) >= _SPLICE_MIN_ITEMS):
+                    continue
+                cached = self._big.get(key)
+                if cached is None or cached[0] is value or cached[0] != value:
+                    try:
+                        text = dumps_value(value)
+                    except (TypeError, ValueError):
+                        continue
+                    cached = (value, text)
+                    self._big[key] = cached
+                if slim is None:
+                    slim = dict(state)
+                mark = f"\x00mazebot-splice-{len(spliced)}\x00"
+                slim[key] = mark
+                spliced.append((json.dumps(mark), cached[1]))
+            if slim is not None:
+                rec["strategy_state"] = slim
+        text = dumps(rec)
+        for mark, fragment in spliced:
+            text = text.replace(mark, fragment, 1)
+        return text
+
+
+_SPLICE_MIN_ITEMS = 8
+
+
+def dumps_value(value: Any) -> str:
+    """Strict compact JSON of one value (non-finite numbers become null)."""
+    return dumps({"v": value})[5:-1]
+
+
 def header_record(frame: Frame, meta: dict[str, Any] | None = None) -> dict[str, Any]:
     return {
         "type": "header",
@@ -249,7 +296,7 @@ class TelemetryRecorder:
         self,
         run_dir: str | os.PathLike[str],
         *,
-        map_period_s: float = 0.5,
+        map_period_s: float = 1.0,
         meta: dict[str, Any] | None = None,
         file_name: str = FILE_NAME,
     ) -> None:
@@ -290,8 +337,7 @@ class TelemetryRecorder:
             or frame.t_s - self._last_map_t_s >= self._map_period_s - 1e-9
         ):
             self._write_map(f, frame)
-        record = self._encoder.encode(frame, include_scan=frame.scan_is_new)
-        f.write(dumps(record) + "\n")
+        f.write(self._encoder.encode_text(frame, include_scan=frame.scan_is_new) + "\n")
         self._last_frame = frame
         self.frames_written += 1
 

@@ -28,6 +28,12 @@ class SlamConfig(BaseModel):
     angular_update_rad: float = Field(
         0.25, ge=0, description="... or after this much rotation since the last one, rad"
     )
+    live_linear_update_m: float = Field(
+        0.1, ge=0, description="live mapper (simulator, robot): travel between processed scans, m"
+    )
+    live_angular_update_rad: float = Field(
+        0.1, ge=0, description="live mapper: rotation between processed scans, rad"
+    )
     srr: float = Field(0.1, ge=0, description="translation σ per metre of translation, m/m")
     srt: float = Field(0.2, ge=0, description="rotation σ per metre of translation, rad/m")
     str_: float = Field(
@@ -43,7 +49,7 @@ class SlamConfig(BaseModel):
         "ignore", description="NaN beams: ignored, or treated as 'no return' (clear free space)"
     )
     match_beams: int = Field(60, ge=3, description="at most this many beams used for matching")
-    map_beams: int = Field(360, ge=3, description="at most this many beams folded into the maps")
+    map_beams: int = Field(180, ge=3, description="at most this many beams folded into the maps")
     lstep_m: float = Field(0.05, gt=0, description="first translation step of the matcher, m")
     astep_rad: float = Field(0.05, gt=0, description="first rotation step of the matcher, rad")
     match_levels: int = Field(5, ge=1, le=12, description="step halvings of the matcher")

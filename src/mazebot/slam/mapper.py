@@ -26,6 +26,12 @@ class SlamMapper:
 
     def __init__(self, config, rng: np.random.Generator) -> None:  # noqa: ANN001 (MazebotConfig)
         self.config = config
+        self.slam_config = config.slam.model_copy(
+            update={
+                "linear_update_m": config.slam.live_linear_update_m,
+                "angular_update_rad": config.slam.live_angular_update_rad,
+            }
+        )
         self.rng = rng
         self.mount = Pose2D(config.laser.mount_x_m, 0.0, 0.0)
         self.filter: ParticleFilter | None = None
@@ -34,7 +40,7 @@ class SlamMapper:
     def update(self, odom: Odometry, scan: LaserScan | None, truth: Pose2D | None = None) -> Pose2D:
         if scan is not None:
             if self.filter is None:
-                self.filter = ParticleFilter(self.config.slam, self.rng, self.mount, odom.pose)
+                self.filter = ParticleFilter(self.slam_config, self.rng, self.mount, odom.pose)
             self.filter.step(odom.pose, scan)
         pf = self.filter
         if pf is None or pf.last_odom is None:

@@ -409,8 +409,16 @@
   }
 
   function onMessage(ev) {
-    let rec;
-    try { rec = JSON.parse(ev.data); } catch (err) { S.errors.push("bad message"); return; }
+    // a message holds one record or several as JSON lines (the live server batches)
+    for (const line of String(ev.data).split("\n")) {
+      if (!line) continue;
+      let rec;
+      try { rec = JSON.parse(line); } catch (err) { S.errors.push("bad message"); continue; }
+      onRecord(rec);
+    }
+  }
+
+  function onRecord(rec) {
     switch (rec.type) {
       case "hello":
         S.mode = rec.mode; S.ended = !!rec.ended;

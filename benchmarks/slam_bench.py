@@ -1,0 +1,75 @@
+"""Benchmark mazebot's SLAM on the public logs (Intel Research Lab, ACES) against the relations.
+
+    .venv/bin/python benchmarks/slam_bench.py [--data DIR] [--logs intel,aces] [--particles 30]
+        [--seeds 1] [--out results.json]
+
+Every (log, seed) runs the real command line, `mazebot slam LOG --relations LOG.relations`, in a
+fresh process (so the wall time includes start-up and loading numba's cache, as a user sees it),
+then reads DIR/slam.json. Prints a Markdown table for docs/benchmarks.md; `--out` writes every
+run's numbers as JSON (atomically).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = Path(os.environ.get("MAZEBOT_SLAM_DATA", ROOT.parent / "shared" / "data" / "slam"))
+
+
+def run(log: Path, particles: int, seed: int, work: Path) -> dict:
+    out = work / f"{log.stem}-{seed}"
+    cmd = [sys.executable, "-m", "mazebot", "slam", str(log), "--out", str(out), "--quiet",
+           "--particles", str(particles), "--seed", str(seed), "--relations", str(log.with_suffix(".relations"))]  # fmt: skip
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise SystemExit(f"{log}: mazebot slam failed: {p.stderr.strip()}")
+    rep = json.loads((out / "slam.json").read_text())
+    r = rep["relations"]
+    return {
+        "log": log.stem, "seed": seed, "particles": particles, "wall_s": rep["wall_time_s"],
+        "peak_mb": rep["peak_memory_mb"], "updates": rep["processed_scans"], "scans": rep["scans"],
+        "trans_m": r["trans_mean_m"], "trans_std_m": r["trans_std_m"],
+        "rot_deg": r["rot_mean_deg"], "rot_std_deg": r["rot_std_deg"], "relations": r["used"],
+    }  # fmt: skip
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--data", type=Path, default=DATA)
+    ap.add_argument("--logs", default="intel,aces")
+    ap.add_argument("--particles", type=int, default=30)
+    ap.add_argument("--seeds", default="1")
+    ap.add_argument("--out", type=Path)
+    a = ap.parse_args()
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in a.logs.split(","):
+            for seed in (int(s) for s in a.seeds.split(",")):
+                row = run(a.data / f"{name}.bag", a.particles, seed, Path(tmp))
+                rows.append(row)
+                print(json.dumps(row), file=sys.stderr)
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}\n")
+    print("| log | seed | particles | updates / scans | translational (m) | rotational (deg) | wall (s) | peak memory (MB) |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(
+            f"| {r['log']} | {r['seed']} | {r['particles']} | {r['updates']} / {r['scans']} | "
+            f"{r['trans_m']:.3f} ± {r['trans_std_m']:.3f} | {r['rot_deg']:.2f} ± {r['rot_std_deg']:.2f} | "
+            f"{r['wall_s']:.1f} | {r['peak_mb']:.0f} |"
+        )
+    if a.out is not None:
+        tmp_path = a.out.with_suffix(a.out.suffix + ".tmp")
+        tmp_path.write_text(json.dumps(rows, indent=2) + "\n")
+        os.replace(tmp_path, a.out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,42 @@
+"""Finding ROS 1's Python libraries (Debian's ros-core and python3-rospy live in the system
+Python's dist-packages). They are appended to `sys.path` — after our own environment, so our
+numpy and friends win — only when `rospy` is not importable already.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import sys
+from types import ModuleType
+
+from mazebot.errors import MazebotError
+
+SYSTEM_DIST = "/usr/lib/python3/dist-packages"
+
+
+class RosUnavailable(MazebotError):
+    """ROS 1's Python libraries are not installed."""
+
+
+def import_ros() -> ModuleType:
+    """Return the `rospy` module, or raise a one-line RosUnavailable."""
+    try:
+        return importlib.import_module("rospy")
+    except ModuleNotFoundError:
+        pass
+    extra = os.environ.get("MAZEBOT_ROS_PYTHONPATH", SYSTEM_DIST)
+    for p in extra.split(os.pathsep):
+        if p and p not in sys.path:
+            sys.path.append(p)
+    try:
+        importlib.import_module("sensor_msgs.msg")
+        importlib.import_module("nav_msgs.msg")
+        importlib.import_module("geometry_msgs.msg")
+        return importlib.import_module("rospy")
+    except ModuleNotFoundError as err:
+        raise RosUnavailable(
+            f"ROS 1 Python libraries not found ({err.name}); install Debian's ros-core "
+            "python3-rospy python3-sensor-msgs python3-nav-msgs python3-geometry-msgs "
+            "(or set MAZEBOT_ROS_PYTHONPATH)"
+        ) from None
