@@ -43,16 +43,20 @@ def coverage(truth: GroundTruth, grid: OccupancyGrid) -> float:
 
 def map_measures(truth: GroundTruth, grid: OccupancyGrid) -> MapMeasures:
     link = truth.link(grid)
-    flat = grid.data.ravel()
-    occ = flat == OCCUPIED
-    free = flat == FREE
-    n_occ = int(occ.sum())
-    precision = float(np.mean(link.near_obstacle[occ])) if n_occ else 1.0
+    data = grid.data
+    n_occ = int(np.count_nonzero(data == OCCUPIED))
+    n_free = int(np.count_nonzero(data == FREE))
+    roi = data[link.roi]  # cells outside the ROI are far beyond the walls: wrong if known
+    occ_roi, free_roi = roi == OCCUPIED, roi == FREE
+    precision = float(np.count_nonzero(occ_roi & link.near_obstacle)) / n_occ if n_occ else 1.0
     nb = link.surface_nbrs
-    hit = np.where(nb >= 0, occ[np.maximum(nb, 0)], False).any(axis=1)
+    hit = np.where(nb >= 0, data.ravel()[np.maximum(nb, 0)] == OCCUPIED, False).any(axis=1)
     recall = float(hit.mean()) if hit.size else 1.0
-    ff = int(np.count_nonzero(free & link.deep_inside))
-    n_free = int(free.sum())
+    ff = (
+        int(np.count_nonzero(free_roi & link.deep_inside))
+        + n_free
+        - int(np.count_nonzero(free_roi))
+    )
     return MapMeasures(
         coverage=coverage(truth, grid),
         wall_recall=recall,

@@ -30,8 +30,9 @@ class MapLink:
 
     key: tuple
     explorable_flat: np.ndarray  # map flat index of each explorable truth cell (−1: off-map)
-    near_obstacle: np.ndarray  # flat bool: map cell centre within NEAR_M of a true obstacle
-    deep_inside: np.ndarray  # flat bool: map cell centre deeper than NEAR_M inside an obstacle
+    roi: tuple[slice, slice]  # the map cells near the arena; every cell outside is "far"
+    near_obstacle: np.ndarray  # ROI bool: map cell centre within NEAR_M of a true obstacle
+    deep_inside: np.ndarray  # ROI bool: map cell centre deeper than NEAR_M inside an obstacle
     surface_nbrs: np.ndarray  # (n_surface, K) map flat indices within NEAR_M (−1 padding)
 
 
@@ -101,8 +102,16 @@ class GroundTruth:
         # Outside the arena is solid for false-free, but only the walls' first NEAR_M count as
         # "an obstacle" for precision (an occupied cell 1 m beyond a wall is wrong).
         in_arena = (wx >= 0) & (wx <= self.world.width_m) & (wy >= 0) & (wy <= self.world.height_m)
-        near_obstacle = (sd_map <= NEAR_M) & (in_arena | (sd_map >= -NEAR_M))
-        deep_inside = sd_map < -NEAR_M
+        near_obstacle = ((sd_map <= NEAR_M) & (in_arena | (sd_map >= -NEAR_M))).reshape(h, w)
+        deep_inside = (sd_map < -NEAR_M).reshape(h, w)
+        rows, cols = np.nonzero(near.reshape(h, w))
+        if len(rows):
+            roi = (
+                slice(int(rows.min()), int(rows.max()) + 1),
+                slice(int(cols.min()), int(cols.max()) + 1),
+            )
+        else:
+            roi = (slice(0, 0), slice(0, 0))
         # map cells whose centre lies within NEAR_M of each surface cell centre
         reach = int(math.ceil(NEAR_M / grid.resolution_m)) + 1
         offs = np.arange(-reach, reach + 1) * grid.resolution_m
@@ -117,7 +126,9 @@ class GroundTruth:
         ok = np.hypot(ccx - mx[:, None], ccy - my[:, None]) <= NEAR_M + 1e-9
         ok &= (r >= 0) & (r < h) & (c >= 0) & (c < w)
         nbrs = np.where(ok, r * w + c, -1)
-        self._link = MapLink(key, explorable_flat, near_obstacle, deep_inside, nbrs)
+        self._link = MapLink(
+            key, explorable_flat, roi, near_obstacle[roi].copy(), deep_inside[roi].copy(), nbrs
+        )
         return self._link
 
     def as_grid(self, resolution_m: float = 0.05, size_m: float = 16.0) -> OccupancyGrid:
