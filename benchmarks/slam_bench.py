@@ -56,8 +56,12 @@ def main() -> None:
                 row = run(a.data / f"{name}.bag", a.particles, seed, Path(tmp))
                 rows.append(row)
                 print(json.dumps(row), file=sys.stderr)
-    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}\n")
-    print("| log | seed | particles | updates / scans | translational (m) | rotational (deg) | wall (s) | peak memory (MB) |")
+    print(
+        f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}\n"
+    )
+    print(
+        "| log | seed | particles | updates / scans | translational (m) | rotational (deg) | wall (s) | peak memory (MB) |"
+    )
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(

@@ -82,8 +82,24 @@ def test_wall_ahead_in_scan_slows_before_near():
     assert out.telemetry["clearance_scan_m"] == pytest.approx(0.385, abs=1e-3)
     assert out.state == "limited"
     assert out.twist.linear_x <= CFG.contest.near_speed_mps
+    # the wall leaves the 60° view (the robot turned): it is remembered in the odom frame...
     out = g.step(obs(0.1, scan=make_scan(0.1, 1.5)), free_grid(), FAST, 0.1)
+    assert out.state == "limited"
+    assert out.telemetry["clearance_memory_m"] == pytest.approx(0.385, abs=0.02)
+    # ...for memory_s, then forgotten
+    t = CFG.safety.memory_s + 0.2
+    out = g.step(obs(t, scan=make_scan(t, 1.5)), free_grid(), FAST, t)
     assert out.state == "ok"
+
+
+def test_memory_follows_the_odometry_frame():
+    g = Governor(CFG)
+    g.step(obs(0.0, scan=make_scan(0.0, 1.0)), free_grid(), FAST, 0.0)  # wall 0.913 m ahead
+    # 0.4 m further on, facing the same way, the wall is 0.513 m from the centre
+    moved = obs(0.1, pose=Pose2D(0.4, 0.0, 0.0), scan=make_scan(0.1, 3.0))
+    out = g.step(moved, free_grid(), FAST, 0.1)
+    assert out.telemetry["clearance_memory_m"] == pytest.approx(0.513 - 0.178, abs=0.02)
+    assert out.state == "limited"
 
 
 def test_wall_beside_known_only_from_map_slows_and_reverse_counts():
@@ -155,7 +171,8 @@ def test_all_nan_scan_refuses_forward_then_stops_then_resumes():
     out = g.step(obs(t, scan=make_scan(t, None)), free_grid(), Twist(0.2, 0.4), t)
     assert out.state == "nan_scan" and out.twist == Twist()
     out = g.step(obs(t + 0.1, scan=make_scan(t + 0.1)), free_grid(), FAST, t + 0.1)
-    assert out.state == "ok" and out.twist == FAST
+    # moving again (the NaN beams are remembered as "closer than range_min": slowly)
+    assert out.state == "limited" and out.twist.linear_x > 0
 
 
 def test_odometry_jump_stops_then_resumes():

@@ -19,7 +19,9 @@ the twist to send and why. Guarantees, in priority order:
    be within ``near_distance_m`` of an obstacle *by the next ticks*. The clearance estimate is the
    smaller of (a) the current scan (NaN beams count as obstacles at range_min) and (b) the map
    around the pose: occupied cells, and unknown cells when ``unknown_is_obstacle`` (memory of
-   walls beside and behind, which the 60° Kinect no longer sees). The robot slows when that
+   walls beside and behind, which the 60° Kinect no longer sees) and (c) the scan returns of the
+   last ``memory_s`` seconds kept in the odometry frame (the same walls with only seconds of
+   drift: after a long odometry drift the map may place them far off). The robot slows when that
    clearance is under near_distance + near_margin + horizon travel + the braking distance at
    1 m/s², so it is slow *before* it is near, forwards or backwards (``limited``).
 
@@ -68,6 +70,26 @@ def scan_clearance_m(obs: Observation, config: MazebotConfig) -> float:
     return float(np.min(d)) - config.robot.radius_m
 
 
+def scan_points_odom(obs: Observation, config: MazebotConfig, stride: int) -> np.ndarray:
+    """Every `stride`-th beam endpoint of the current scan in the odometry frame (NaN or
+    too-close beams at range_min, as `scan_clearance_m` counts them), shape (n, 2)."""
+    scan = obs.scan
+    if scan is None or len(scan.ranges) == 0:
+        return np.zeros((0, 2))
+    r = np.asarray(scan.ranges, dtype=np.float64)[::stride]
+    a = scan.angles_rad[::stride]
+    use = np.isfinite(r) & (r >= scan.range_min) & (r <= scan.range_max)
+    close = np.isnan(r) | (r < scan.range_min)
+    pick = use | close if config.safety.nan_beam_is_near else use
+    rr = np.where(use, r, scan.range_min)[pick]
+    a = a[pick]
+    p = obs.odom.pose
+    mx = config.laser.mount_x_m
+    bx, by = mx + rr * np.cos(a), rr * np.sin(a)
+    c, s = math.cos(p.yaw_rad), math.sin(p.yaw_rad)
+    return np.column_stack((p.x_m + c * bx - s * by, p.y_m + s * bx + c * by))
+
+
 def map_clearance_m(
     pose: Pose2D, grid: OccupancyGrid, config: MazebotConfig, reach_m: float
 ) -> float:
@@ -108,6 +130,26 @@ class Governor:
         self._last_scan_arrival_s: float | None = None
         self._nan_since_s: float | None = None
         self._last_cmd = Twist()
+        self._memory: list[tuple[float, np.ndarray]] = []
+
+    def _memory_clearance_m(self, obs: Observation, t_s: float) -> float:
+        """Edge distance to the scan returns of the last ``memory_s`` seconds, kept in the
+        odometry frame: walls beside the robot that it saw coming, with only seconds of
+        odometry drift (the map may hold them far off after a long drift)."""
+        sc = self.config.safety
+        if sc.memory_s <= 0:
+            return math.inf
+        if obs.scan is not None and obs.scan_is_new:
+            self._memory.append((t_s, scan_points_odom(obs, self.config, sc.memory_stride)))
+        self._memory = [m for m in self._memory if t_s - m[0] <= sc.memory_s]
+        if not self._memory:
+            return math.inf
+        pts = np.vstack([m[1] for m in self._memory])
+        if len(pts) == 0:
+            return math.inf
+        p = obs.odom.pose
+        d = np.hypot(pts[:, 0] - p.x_m, pts[:, 1] - p.y_m)
+        return float(np.min(d)) - self.config.robot.radius_m
 
     # -- helpers -------------------------------------------------------------------------
     def _braking_m(self, v0: float) -> float:
@@ -184,13 +226,15 @@ class Governor:
         )
         d_scan = scan_clearance_m(obs, cfg)
         d_map = map_clearance_m(obs.pose, grid, cfg, need + cfg.robot.radius_m + grid.resolution_m)
-        clearance = min(d_scan, d_map)
+        d_mem = self._memory_clearance_m(obs, t_s)
+        clearance = min(d_scan, d_map, d_mem)
         near = clearance <= need
         k = 1.0 - sc.speed_margin_frac
         cap = (con.near_speed_mps if near else con.max_speed_mps) * k
         tele.update(
             clearance_scan_m=_j(d_scan),
             clearance_map_m=_j(d_map),
+            clearance_memory_m=_j(d_mem),
             clearance_m=_j(clearance),
             slow_below_m=need,
             near=bool(near),

@@ -29,6 +29,10 @@ class SafetyConfig(BaseModel):
     speed_margin_frac: float = Field(
         0.05, ge=0, lt=1, description="commanded limits sit this fraction under the rule's"
     )
+    memory_s: float = Field(
+        30.0, ge=0, description="scan returns remembered in the odometry frame this long, s"
+    )
+    memory_stride: int = Field(4, ge=1, description="remember every n-th beam")
     unknown_is_obstacle: bool = Field(
         True, description="unknown map cells near the robot count as possible obstacles"
     )

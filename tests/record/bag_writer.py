@@ -13,7 +13,11 @@ from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 def typestore():
     ts = get_typestore(Stores.ROS1_NOETIC)
     if "tf2_msgs/msg/TFMessage" not in ts.types:
-        ts.register(get_types_from_msg("geometry_msgs/TransformStamped[] transforms", "tf2_msgs/msg/TFMessage"))
+        ts.register(
+            get_types_from_msg(
+                "geometry_msgs/TransformStamped[] transforms", "tf2_msgs/msg/TFMessage"
+            )
+        )
     return ts
 
 
@@ -39,7 +43,9 @@ def scan_msg(ts, t: float, ranges: np.ndarray, a0: float = -math.pi / 2, inc: fl
 def odom_msg(ts, t: float, x: float, y: float, yaw: float):
     T = ts.types
     q = T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2))
-    pose = T["geometry_msgs/msg/Pose"](position=T["geometry_msgs/msg/Point"](x=x, y=y, z=0.0), orientation=q)
+    pose = T["geometry_msgs/msg/Pose"](
+        position=T["geometry_msgs/msg/Point"](x=x, y=y, z=0.0), orientation=q
+    )
     v = T["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=0.0)
     return T["nav_msgs/msg/Odometry"](
         header=_header(ts, t, "odom"), child_frame_id="base_link",
@@ -54,9 +60,13 @@ def tf_msg(ts, t: float, parent: str, child: str, x: float, y: float, yaw: float
     T = ts.types
     tr = T["geometry_msgs/msg/Transform"](
         translation=T["geometry_msgs/msg/Vector3"](x=x, y=y, z=0.0),
-        rotation=T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2)),
+        rotation=T["geometry_msgs/msg/Quaternion"](
+            x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2)
+        ),
     )
-    st = T["geometry_msgs/msg/TransformStamped"](header=_header(ts, t, parent), child_frame_id=child, transform=tr)
+    st = T["geometry_msgs/msg/TransformStamped"](
+        header=_header(ts, t, parent), child_frame_id=child, transform=tr
+    )
     return T["tf2_msgs/msg/TFMessage"](transforms=[st])
 
 
@@ -77,12 +87,26 @@ def simple_bag(path: Path, n: int = 10, beams: int = 181, mount: tuple[float, fl
     ts = typestore()
     msgs: list[tuple[str, str, float, object]] = []
     if mount is not None:
-        msgs.append(("/tf_static", "tf2_msgs/msg/TFMessage", 0.0, tf_msg(ts, 0.0, "base_link", "laser", *mount)))
+        msgs.append(
+            (
+                "/tf_static",
+                "tf2_msgs/msg/TFMessage",
+                0.0,
+                tf_msg(ts, 0.0, "base_link", "laser", *mount),
+            )
+        )
     for i in range(2 * n + 2):
         t = 0.05 * i
         msgs.append(("/odom", "nav_msgs/msg/Odometry", t, odom_msg(ts, t, 0.1 * t, 0.0, 0.01 * t)))
     for i in range(n):
         t = 0.1 * i + 0.025
-        msgs.append((scan_topic, "sensor_msgs/msg/LaserScan", t, scan_msg(ts, t, np.full(beams, 2.0 + 0.01 * i))))
+        msgs.append(
+            (
+                scan_topic,
+                "sensor_msgs/msg/LaserScan",
+                t,
+                scan_msg(ts, t, np.full(beams, 2.0 + 0.01 * i)),
+            )
+        )
     msgs.sort(key=lambda m: m[2])
     return write_bag(path, msgs)

@@ -29,7 +29,9 @@ def test_without_tf_static_the_mount_is_unknown(tmp_path: Path) -> None:
 
 def test_missing_scan_topic_names_the_topics(tmp_path: Path) -> None:
     bag = simple_bag(tmp_path / "a.bag", scan_topic="/base_scan")
-    with pytest.raises(BagError, match=r"no topic '/scan' \(did you mean '/base_scan'\?\).*--scan-topic"):
+    with pytest.raises(
+        BagError, match=r"no topic '/scan' \(did you mean '/base_scan'\?\).*--scan-topic"
+    ):
         read_bag(bag)
     assert len(read_bag(bag, scan_topic="/base_scan").scans) == 10
 
@@ -41,7 +43,11 @@ def test_topic_of_the_wrong_type(tmp_path: Path) -> None:
 
 def test_truncated_and_corrupt_bags_give_one_line_errors(tmp_path: Path) -> None:
     good = simple_bag(tmp_path / "a.bag").read_bytes()
-    for name, data in [("cut.bag", good[: len(good) // 2]), ("junk.bag", b"#ROSBAG V2.0\n" + b"\x07" * 500), ("empty.bag", b"")]:
+    for name, data in [
+        ("cut.bag", good[: len(good) // 2]),
+        ("junk.bag", b"#ROSBAG V2.0\n" + b"\x07" * 500),
+        ("empty.bag", b""),
+    ]:
         p = tmp_path / name
         p.write_bytes(data)
         with pytest.raises(BagError) as err:
@@ -56,8 +62,19 @@ def test_missing_file(tmp_path: Path) -> None:
 
 def test_scans_with_another_beam_count_are_dropped_with_a_warning(tmp_path: Path) -> None:
     ts = typestore()
-    msgs = [("/odom", "nav_msgs/msg/Odometry", 0.05 * i, odom_msg(ts, 0.05 * i, 0, 0, 0)) for i in range(20)]
-    msgs += [("/scan", "sensor_msgs/msg/LaserScan", 0.1 * i, scan_msg(ts, 0.1 * i, np.ones(90 if i == 4 else 180))) for i in range(8)]
+    msgs = [
+        ("/odom", "nav_msgs/msg/Odometry", 0.05 * i, odom_msg(ts, 0.05 * i, 0, 0, 0))
+        for i in range(20)
+    ]
+    msgs += [
+        (
+            "/scan",
+            "sensor_msgs/msg/LaserScan",
+            0.1 * i,
+            scan_msg(ts, 0.1 * i, np.ones(90 if i == 4 else 180)),
+        )
+        for i in range(8)
+    ]
     msgs.sort(key=lambda m: m[2])
     log = read_bag(write_bag(tmp_path / "b.bag", msgs))
     assert len(log.scans) == 7 and any("beam count" in w for w in log.warnings)
@@ -65,7 +82,10 @@ def test_scans_with_another_beam_count_are_dropped_with_a_warning(tmp_path: Path
 
 def test_a_bag_without_odometry_messages(tmp_path: Path) -> None:
     ts = typestore()
-    msgs = [("/scan", "sensor_msgs/msg/LaserScan", 0.1 * i, scan_msg(ts, 0.1 * i, np.ones(10))) for i in range(3)]
+    msgs = [
+        ("/scan", "sensor_msgs/msg/LaserScan", 0.1 * i, scan_msg(ts, 0.1 * i, np.ones(10)))
+        for i in range(3)
+    ]
     with pytest.raises(BagError, match="topic '/odom'"):
         read_bag(write_bag(tmp_path / "c.bag", msgs))
 
@@ -81,7 +101,9 @@ def test_slice_of_the_real_intel_bag(shared_dir: Path, tmp_path: Path) -> None:
     with Reader(src) as r:
         conns = [c for c in r.connections if c.topic in ("/scan", "/odom")]
         for conn, t, raw in r.messages(connections=conns):
-            msgs.append((conn.topic, conn.msgtype, t * 1e-9, ts.deserialize_ros1(raw, conn.msgtype)))
+            msgs.append(
+                (conn.topic, conn.msgtype, t * 1e-9, ts.deserialize_ros1(raw, conn.msgtype))
+            )
             if len(msgs) >= 300:
                 break
     log = read_bag(write_bag(tmp_path / "slice.bag", msgs))

@@ -51,7 +51,17 @@ def test_robotlaser_and_odometry_from_laser_lines(tmp_path: Path) -> None:
 
 def test_unknown_and_malformed_lines_are_warned_about(tmp_path: Path) -> None:
     p = tmp_path / "c.log"
-    p.write_text("\n".join([_flaser(0.0), "WEIRDTHING 1 2 3", "WEIRDTHING 4", "FLASER 180 1 2", "ODOM 0 0 0 0 0 0 0 h 0"]))
+    p.write_text(
+        "\n".join(
+            [
+                _flaser(0.0),
+                "WEIRDTHING 1 2 3",
+                "WEIRDTHING 4",
+                "FLASER 180 1 2",
+                "ODOM 0 0 0 0 0 0 0 h 0",
+            ]
+        )
+    )
     log = read_carmen(p)
     assert len(log.scans) == 1
     assert any("unknown type: WEIRDTHING ×2" in w for w in log.warnings)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from pathlib import Path
@@ -11,6 +12,7 @@ import pytest
 
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.monitor.synthetic import synthetic_frames
+from mazebot.record import telemetry
 from mazebot.record.telemetry import (
     FILE_NAME,
     FORMAT,
@@ -23,6 +25,18 @@ from mazebot.record.telemetry import (
     encode_ranges,
     known_bounds,
 )
+
+
+@pytest.fixture(params=["orjson", "stdlib"])
+def backend(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
+    """Both serialisers: orjson when installed (optional), and the standard library."""
+    if request.param == "orjson":
+        pytest.importorskip("orjson")
+        assert telemetry._orjson is not None
+    else:
+        monkeypatch.setattr(telemetry, "_orjson", None)
+        monkeypatch.setattr(telemetry, "dumps", telemetry._dumps_std)
+    return str(request.param)
 
 
 def _strict(line: str) -> dict:
@@ -67,7 +81,7 @@ def test_maps_only_when_the_version_changes_and_at_most_every_period(tmp_path: P
     recs, frames = record(tmp_path, 100, map_period_s=1.0)
     maps = [r for r in recs if r["type"] == "map"]
     times = [m["t_s"] for m in maps[:-1]]  # the last is the final map, written on close
-    assert all(b - a >= 1.0 - 1e-6 for a, b in zip(times, times[1:], strict=False))
+    assert all(b - a >= 1.0 - 1e-6 for a, b in itertools.pairwise(times))
     assert maps[-1]["map_version"] == frames[-1].map_version  # the final map is always there
     # a map record always precedes the frames that show it
     kinds = [r["type"] for r in recs]
@@ -107,11 +121,13 @@ def test_ranges_round_trip_to_a_millimetre_with_nan_kept() -> None:
     assert np.isnan(back[[2, 4, 5]]).all()
 
 
-def test_non_finite_and_numpy_values_become_strict_json() -> None:
+def test_non_finite_and_numpy_values_become_strict_json(backend: str) -> None:
     rec = {"a": float("nan"), "b": [np.float32(1.5), np.int64(3), np.bool_(True)], "c": np.inf}
-    out = _strict(dumps(rec))
+    out = _strict(telemetry.dumps(rec))
     assert out == {"a": None, "b": [1.5, 3, True], "c": None}
-    assert _strict(dumps({"x": np.arange(3)})) == {"x": [0, 1, 2]}
+    odd = {"x": np.arange(3), "y": np.zeros((2, 2))[:, 0], 5: {1, 2}, "big": 2**70}
+    assert _strict(telemetry.dumps(odd)) == {"x": [0, 1, 2], "y": [0.0, 0.0], "5": [1, 2],
+                                            "big": 2**70}  # fmt: skip
 
 
 def test_encoder_counts_presses_not_ticks() -> None:
@@ -144,17 +160,17 @@ def test_recorder_cost_stays_small_per_frame(tmp_path: Path) -> None:
     assert all(not math.isnan(r["t_s"]) for r in recs if r["type"] == "frame")
 
 
-def test_encode_text_equals_the_plain_encoding_frame_by_frame() -> None:
+def test_encode_text_equals_the_plain_encoding_frame_by_frame(backend: str) -> None:
     fast, plain = FrameEncoder(), FrameEncoder()
     for f in synthetic_frames(120):  # the perception grid changes every 10 ticks
         fast.observe(f)
         plain.observe(f)
         a = _strict(fast.encode_text(f, include_scan=True))
-        b = _strict(dumps(plain.encode(f, include_scan=True)))
+        b = _strict(telemetry._dumps_std(plain.encode(f, include_scan=True)))
         assert a == b
 
 
-def test_a_list_mutated_in_place_is_not_served_stale() -> None:
+def test_a_list_mutated_in_place_is_not_served_stale(backend: str) -> None:
     frames = list(synthetic_frames(2))
     shared = [[0] * 10 for _ in range(10)]
     enc = FrameEncoder()

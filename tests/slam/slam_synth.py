@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
+
 from mazebot.msgs import LaserScan, Pose2D
 from mazebot.slam.log import RecordedLog
 
@@ -59,7 +61,7 @@ def path(n: int) -> list[Pose2D]:
     ]
     poses: list[tuple[float, float, float]] = [(0.0, 0.0, 0.0)]
     yaw = 0.0
-    for (x0, y0), (x1, y1) in zip(way, way[1:], strict=False):
+    for (x0, y0), (x1, y1) in itertools.pairwise(way):
         head = math.atan2(y1 - y0, x1 - x0)
         turn = (head - yaw + math.pi) % (2 * math.pi) - math.pi
         k = math.ceil(abs(turn) / 0.15)
@@ -74,7 +76,7 @@ def path(n: int) -> list[Pose2D]:
 def drifting_odometry(truth: list[Pose2D], yaw_bias: float, scale: float) -> list[Pose2D]:
     """Odometry that integrates the true increments with a heading bias per metre and a scale."""
     out = [truth[0]]
-    for a, b in zip(truth, truth[1:], strict=False):
+    for a, b in itertools.pairwise(truth):
         d = b.relative_to(a)
         dist = math.hypot(d.x_m, d.y_m)
         out.append(

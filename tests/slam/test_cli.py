@@ -19,7 +19,9 @@ def _carmen(path: Path, n: int = 120) -> tuple[Path, np.ndarray, np.ndarray]:
         lines.append(f"ODOM {o[0]:.5f} {o[1]:.5f} {o[2]:.5f} 0 0 0 {t:.3f} host {t:.3f}")
         r = np.where(np.isfinite(s.ranges), s.ranges, 80.0)
         rs = " ".join(f"{v:.3f}" for v in r)
-        lines.append(f"FLASER {len(r)} {rs} {o[0]:.5f} {o[1]:.5f} {o[2]:.5f} {o[0]:.5f} {o[1]:.5f} {o[2]:.5f} {t:.3f} host {t:.3f}")
+        lines.append(
+            f"FLASER {len(r)} {rs} {o[0]:.5f} {o[1]:.5f} {o[2]:.5f} {o[0]:.5f} {o[1]:.5f} {o[2]:.5f} {t:.3f} host {t:.3f}"
+        )
     lines.append("NEWFANGLED 1 2 3")
     path.write_text("\n".join(lines) + "\n")
     stamps = np.array([s.stamp_s for s in log.scans])
@@ -28,7 +30,9 @@ def _carmen(path: Path, n: int = 120) -> tuple[Path, np.ndarray, np.ndarray]:
 
 
 def _mazebot(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "mazebot", *args], capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "mazebot", *args], capture_output=True, text=True, timeout=300
+    )
 
 
 def _relations(path: Path, stamps: np.ndarray, truth: np.ndarray) -> Path:
@@ -37,7 +41,9 @@ def _relations(path: Path, stamps: np.ndarray, truth: np.ndarray) -> Path:
         a, b = truth[i], truth[i + 5]
         c, s = np.cos(a[2]), np.sin(a[2])
         dx, dy = b[0] - a[0], b[1] - a[1]
-        rows.append(f"{stamps[i]:.3f} {stamps[i + 5]:.3f} {c * dx + s * dy:.6f} {-s * dx + c * dy:.6f} 0 0 0 {b[2] - a[2]:.6f}")
+        rows.append(
+            f"{stamps[i]:.3f} {stamps[i + 5]:.3f} {c * dx + s * dy:.6f} {-s * dx + c * dy:.6f} 0 0 0 {b[2] - a[2]:.6f}"
+        )
     path.write_text("\n".join(rows) + "\n")
     return path
 
@@ -46,7 +52,9 @@ def test_slam_command_writes_every_output(tmp_path: Path) -> None:
     log, stamps, truth = _carmen(tmp_path / "room.log")
     rel = _relations(tmp_path / "room.relations", stamps, truth)
     out = tmp_path / "out"
-    p = _mazebot("slam", str(log), "--out", str(out), "--relations", str(rel), "--particles", "5", "--quiet")
+    p = _mazebot(
+        "slam", str(log), "--out", str(out), "--relations", str(rel), "--particles", "5", "--quiet"
+    )
     assert p.returncode == 0, p.stderr
     assert "unknown type: NEWFANGLED" in p.stderr and "Traceback" not in p.stderr
     for name in ("map.pgm", "map.yaml", "map.png", "poses.txt", "slam.json"):
@@ -55,7 +63,9 @@ def test_slam_command_writes_every_output(tmp_path: Path) -> None:
     assert poses.shape == (len(stamps), 4) and np.allclose(poses[:, 0], stamps)
     report = json.loads((out / "slam.json").read_text())
     assert report["settings"]["particles"] == 5 and report["wall_time_s"] > 0
-    assert report["peak_memory_mb"] > 0 and report["relations"]["used"] == len(rel.read_text().splitlines())
+    assert report["peak_memory_mb"] > 0 and report["relations"]["used"] == len(
+        rel.read_text().splitlines()
+    )
     assert report["relations"]["trans_mean_m"] < 0.05
     assert "relative-pose error: translational" in p.stdout
 

@@ -3,13 +3,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from slam_synth import WALLS, make_log, scan_at
 
 from mazebot.msgs import Pose2D
 from mazebot.slam.config import SlamConfig
 from mazebot.slam.filter import ParticleFilter
 from mazebot.slam.offline import run_log
-
-from slam_synth import WALLS, make_log, scan_at
 
 CFG = SlamConfig(particles=8, linear_update_m=0.3, angular_update_rad=0.2, map_extent_m=40.0)
 

@@ -3,14 +3,13 @@
 Live: a simulated run goes (the real run loop, paced at 2× real time) while the page is
 loaded; the timer must advance, the robot marker move, a bumper cell light when the robot
 runs into a box, and the map canvas show free and occupied cells. Replay: the page
-driven from a recording, with its pause and seek controls. Screenshots go to tests/artifacts/
-(and to docs/dashboard.png when MAZEBOT_UPDATE_SCREENSHOT=1).
+driven from a recording of the `grid` strategy, with its pause and seek controls and the
+strategy's own view (the perception grid). Screenshots go to tests/artifacts/
+(ignored by git).
 """
 
 from __future__ import annotations
 
-import os
-import shutil
 import threading
 import time
 from collections.abc import Iterator
@@ -54,6 +53,17 @@ MAP_PIXELS = """() => {
     else if (d[i] === 17 && d[i + 1] === 17 && d[i + 2] === 17) occ++;
   }
   return {free, occ};
+}"""
+
+STRATEGY_SHADES = """() => {
+  const c = document.getElementById("strategy-view");
+  const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+  let unexplored = 0, visited = 0;
+  for (let i = 0; i < d.length; i += 4) {
+    if (d[i] === 50 && d[i + 1] === 50 && d[i + 2] === 50) unexplored++;
+    else if (d[i] >= 128 && d[i] === d[i + 1] && d[i] === d[i + 2]) visited++;
+  }
+  return {unexplored, visited};
 }"""
 
 WATCH_BUMPERS = """() => {
@@ -135,9 +145,7 @@ def test_live_page_follows_a_simulated_run(browser_page: Any, tmp_path: Path) ->
         assert page.evaluate("() => window.__mazebot.mapDrawnVersion") is not None
         assert page.inner_text("#strategy") == "wander"
         assert page.inner_text("#coverage").endswith("%")
-        shot = save_shot(page, "dashboard_live.png")
-        if os.environ.get("MAZEBOT_UPDATE_SCREENSHOT") == "1":
-            shutil.copy(shot, REPO / "docs" / "dashboard.png")
+        save_shot(page, "dashboard_live.png")
         run.join(60)
         assert result and result[0].measures["collisions"] >= 1
         live.close()  # what `mazebot run` does at the end: the page hears "end"
@@ -153,7 +161,7 @@ def test_replay_page_pauses_and_seeks(browser_page: Any, tmp_path: Path) -> None
     page = browser_page
     world = world_from_dict(BUMP_WORLD, "bump-test")
     recorder = TelemetryRecorder(tmp_path)
-    run_episode(RunSpec(world, strategy="wander", seed=4, time_s=40.0), sinks=[recorder])
+    run_episode(RunSpec(world, strategy="grid", seed=4, time_s=40.0), sinks=[recorder])
     recorder.close()
     replay = ReplayServer(read_telemetry(tmp_path))
     bg = BackgroundServer(replay.app, "127.0.0.1", 0).start()
@@ -172,6 +180,13 @@ def test_replay_page_pauses_and_seeks(browser_page: Any, tmp_path: Path) -> None
         page.wait_for_function("() => Math.abs(window.__mazebot.t_s - 30) < 0.11", timeout=10000)
         assert page.inner_text("#timer") == "00:30"
         assert page.evaluate(MAP_PIXELS)["free"] > 2000
+        # the grid strategy's own view: the perception grid (visited cells are grey 128+),
+        # the eight neighbours' codes and the report's state table from its telemetry
+        shades = page.evaluate(STRATEGY_SHADES)
+        assert shades["unexplored"] > 100 and shades["visited"] > 0
+        scores = [page.inner_text(f"#s{i}") for i in range(8)]
+        assert any(t in ("unexpl.", "blocked") or t.isdigit() for t in scores)
+        assert page.inner_text("#gx") != "–" and page.inner_text("#gy") != "–"
         time.sleep(0.5)
         assert abs(page.evaluate("() => window.__mazebot.t_s") - 30) < 0.11  # paused stays put
         page.select_option("#speed", "8")

@@ -40,7 +40,7 @@ def read_log(path: Path, scan_topic: str, odom_topic: str):  # -> RecordedLog
     return read_carmen(path)
 
 
-def _png(grid) -> bytes:  # noqa: ANN001
+def _png(grid) -> bytes:
     from PIL import Image
 
     g = grid.data[::-1]
@@ -109,7 +109,7 @@ def slam_cmd(
     with progress:
         task = progress.add_task("slam", total=len(log.scans), name=file.name, steps=0, res=0, mb=0)
 
-        def tick(done: int, total: int, pf) -> None:  # noqa: ANN001
+        def tick(done: int, total: int, pf) -> None:
             progress.update(
                 task, completed=done, steps=pf.steps, res=pf.resamples, mb=pf.pool.nbytes >> 20
             )

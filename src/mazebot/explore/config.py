@@ -75,9 +75,12 @@ class WallConfig(BaseModel):
     lost_m: float = Field(1.0, gt=0, description="no wall on the right within this: lost, m")
     search_radius_m: float = Field(0.6, gt=0, description="arc radius when looking for a wall")
     progress_m: float = Field(0.3, gt=0, description="progress test: move this far…")
-    progress_window_s: float = Field(15.0, gt=0, description="…within this long, else escape")
+    progress_window_s: float = Field(10.0, gt=0, description="…within this long, else escape")
     escape_s: float = Field(4.0, gt=0, description="escape: longest turn towards open space, s")
     leave_m: float = Field(0.8, gt=0, description="escape: then go straight this far, m")
+    bump_back_s: float = Field(1.0, ge=0, description="after a bump: back off this long, s")
+    bump_turn_s: float = Field(1.0, ge=0, description="…then turn left this long, s")
+    bump_memory_s: float = Field(120.0, ge=0, description="contact points kept as obstacles, s")
     loop_s: float = Field(90.0, gt=0, description="back where it was this long ago: leave wall")
 
 

@@ -14,8 +14,10 @@ Modes:
 - ``find``: the right wall was lost (a convex corner or the end of an obstacle): arc right
   with radius ``search_radius_m`` until a wall is back; after a full circle, ``seek``.
 - ``escape``: no progress (moved < ``progress_m`` within ``progress_window_s``) or back on
-  its own path after ``loop_s`` (circling an island or the whole arena again): turn left, then
-  ``seek`` a new wall. After a bump: back off, then turn left.
+  its own path after ``loop_s`` (circling an island or the whole arena again): turn towards the
+  longest clear corridor, go straight, then ``seek`` a new wall.
+- ``bumper``: back off, turn left; the contact point is remembered as an obstacle for
+  ``bump_memory_s`` (what the robot hit may be in neither the map nor the scan).
 
 Never "done"; always JSON-serialisable telemetry (side distance, target, mode).
 """
@@ -89,7 +91,8 @@ class WallFollower:
         self.history: deque[tuple[float, float, float]] = deque()
         self.last_hist_s = -math.inf
         self.escape_yaw = 0.0
-        self.leave_from = (0.0, 0.0)
+        self.bumps: list[tuple[float, float, float]] = []
+        self.leave_goal = (0.0, 0.0)
         self.last_escape_s = -math.inf
         self.side_m: float | None = None
         self.bearing_rad: float | None = None
@@ -97,16 +100,36 @@ class WallFollower:
         self.event = ""
 
     # -- perception --------------------------------------------------------------------
+    def _remember_bump(self, obs: Observation, t_s: float) -> None:
+        """Keep the contact point (map frame): what the robot hit may be in no map or scan."""
+        p = obs.pose
+        for hit, ang in zip(obs.bumpers, (math.radians(60), 0.0, math.radians(-60)), strict=True):
+            if hit:
+                r = self.radius_m + 0.03
+                a = p.yaw_rad + ang
+                self.bumps.append((t_s, p.x_m + r * math.cos(a), p.y_m + r * math.sin(a)))
+        self.bumps = [b for b in self.bumps if t_s - b[0] < self.cfg.bump_memory_s][-50:]
+
     def _points(self, obs: Observation, grid: OccupancyGrid) -> tuple[np.ndarray, bool]:
         pts = obstacle_points(obs, grid, REACH_M)
+        if self.bumps:
+            p = obs.pose
+            c, s = math.cos(p.yaw_rad), math.sin(p.yaw_rad)
+            bx = np.array([b[1] for b in self.bumps]) - p.x_m
+            by = np.array([b[2] for b in self.bumps]) - p.y_m
+            bp = np.column_stack((c * bx + s * by, -s * bx + c * by))
+            pts = np.vstack((pts, bp)) if len(pts) else bp
         sp, blind = scan_points(obs, self.mount_x_m)
         if len(sp):
             pts = np.vstack((pts, sp)) if len(pts) else sp
         return pts, blind
 
-    def _free_headings(self, pts: np.ndarray, blind: bool) -> np.ndarray:
+    def _free_headings(
+        self, pts: np.ndarray, blind: bool, length_m: float | None = None
+    ) -> np.ndarray:
         """Which of the candidate headings (robot frame) have a clear corridor ahead."""
         c = self.cfg
+        length = c.front_stop_m if length_m is None else length_m
         half = self.radius_m + c.side_margin_m
         free = np.ones(len(CANDIDATES), dtype=bool)
         if len(pts):
@@ -114,7 +137,7 @@ class WallFollower:
                 ct, st = math.cos(th), math.sin(th)
                 x = ct * pts[:, 0] + st * pts[:, 1]
                 y = -st * pts[:, 0] + ct * pts[:, 1]
-                free[k] = not np.any((x > 0.0) & (x < c.front_stop_m) & (np.abs(y) < half))
+                free[k] = not np.any((x > 0.0) & (x < length) & (np.abs(y) < half))
         if blind:  # the middle of the view is NaN: closer than the Kinect's minimum
             free[np.abs(CANDIDATES) < math.radians(20)] = False
         return free
@@ -178,10 +201,13 @@ class WallFollower:
         stalled, looped = self._progress(obs.pose, t_s)
 
         if any(obs.bumpers):
-            self.bump_until_s = t_s + 1.0
+            self.bump_until_s = t_s + c.bump_back_s
+            self._remember_bump(obs, t_s)
             self._set("bumper", t_s, "bump: back off, then turn left")
         if t_s < self.bump_until_s:
             return self._out(Twist(-0.1, 0.0), "bumper")
+        if t_s < self.bump_until_s + c.bump_turn_s:
+            return self._out(Twist(0.0, c.turn_radps), "bumper")
         if self.mode == "bumper":
             self._set("turn", t_s)
 
@@ -192,21 +218,24 @@ class WallFollower:
             and (stalled or (looped and self.mode == "follow"))
         ):
             self.last_escape_s = t_s
+            self.escape_yaw = yaw + self._longest_heading(pts, self._away(obs.pose))
             self.history.clear()
-            self.escape_yaw = yaw + self._longest_heading(pts)
             self._set(
                 "escape", t_s, "no progress: escape" if stalled else "loop closed: leave wall"
             )
-        if self.mode == "escape":
-            err = math.remainder(self.escape_yaw - yaw, 2 * math.pi)
-            if abs(err) > math.radians(8) and t_s - self.mode_since_s < c.escape_s:
-                return self._out(Twist(0.0, math.copysign(c.turn_radps, err)), "searching")
-            self.leave_from = (obs.pose.x_m, obs.pose.y_m)
-            self._set("leave", t_s, "leaving along the longest free corridor")
+        if self.mode == "escape":  # one tick: pick the goal, then leave for it
+            self.leave_goal = (
+                obs.pose.x_m + c.leave_m * math.cos(self.escape_yaw),
+                obs.pose.y_m + c.leave_m * math.sin(self.escape_yaw),
+            )
+            self._set("leave", t_s, "leaving for the open side")
         if self.mode == "leave":
-            moved = math.hypot(obs.pose.x_m - self.leave_from[0], obs.pose.y_m - self.leave_from[1])
-            if free[ZERO] and moved < c.leave_m and t_s - self.mode_since_s < 3 * c.escape_s:
-                return self._out(Twist(c.speed_mps, 0.0), "exploring")
+            gx, gy = self.leave_goal[0] - obs.pose.x_m, self.leave_goal[1] - obs.pose.y_m
+            if math.hypot(gx, gy) > 0.25 and t_s - self.mode_since_s < 2 * c.escape_s:
+                want = math.remainder(math.atan2(gy, gx) - yaw, 2 * math.pi)
+                if not np.any(free):  # boxed in (tight spot, or a drifted map): shorter reach
+                    free = self._free_headings(pts, blind, 0.5 * c.front_stop_m)
+                return self._out(self._towards(want, free), "searching")
             self._set("seek", t_s)
 
         # the wanted yaw rate of the mode
@@ -249,10 +278,41 @@ class WallFollower:
         th = float(CANDIDATES[k])
         return self._out(Twist(0.5 * v, th / c.lookahead_s), status)
 
-    def _longest_heading(self, pts: np.ndarray) -> float:
-        """The heading (robot frame, full circle) with the longest clear corridor."""
+    def _away(self, p: Pose2D) -> float | None:
+        """Relative bearing pointing away from the mean of the recent path, if any."""
+        if len(self.history) < 3:
+            return None
+        mx = float(np.mean([h[1] for h in self.history]))
+        my = float(np.mean([h[2] for h in self.history]))
+        if math.hypot(p.x_m - mx, p.y_m - my) < 0.05:
+            return None
+        return math.remainder(math.atan2(p.y_m - my, p.x_m - mx) - p.yaw_rad, 2 * math.pi)
+
+    def _towards(self, want: float, free: np.ndarray) -> Twist:
+        """Head for a relative bearing over free headings: turn in place when far off."""
+        c = self.cfg
+        ok = np.nonzero(free)[0]
+        if len(ok) == 0:
+            return Twist(0.0, c.turn_radps)
+        k = int(
+            ok[
+                np.argmin(
+                    np.abs(
+                        np.array([math.remainder(a - want, 2 * math.pi) for a in CANDIDATES[ok]])
+                    )
+                )
+            ]
+        )
+        th = float(CANDIDATES[k])
+        if abs(th) > math.radians(25) or not free[ZERO]:
+            return Twist(0.0, math.copysign(c.turn_radps, th if th != 0 else 1.0))
+        return Twist(c.speed_mps, th / c.lookahead_s)
+
+    def _longest_heading(self, pts: np.ndarray, away: float | None = None) -> float:
+        """The heading (robot frame, full circle) with the longest clear corridor, with a bonus
+        for pointing along `away` (robot frame; away from where the robot has been lately)."""
         if len(pts) == 0:
-            return 0.0
+            return 0.0 if away is None else away
         half = self.radius_m + self.cfg.side_margin_m
         best, best_len = 0.0, -1.0
         for th in np.radians(np.arange(-180.0, 180.0, 10.0)):
@@ -261,6 +321,7 @@ class WallFollower:
             y = -st * pts[:, 0] + ct * pts[:, 1]
             inside = (x > 0.0) & (np.abs(y) < half)
             length = float(np.min(x[inside])) if np.any(inside) else REACH_M
+            length += 0.3 * float(np.cos(th - away)) if away is not None else 0.0
             if length > best_len + 1e-6:
                 best, best_len = float(th), length
         return best

@@ -57,8 +57,8 @@ class LiveServer:
         host: str = "127.0.0.1",
         port: int = 8765,
         *,
-        max_rate_hz: float = 30.0,
-        map_rate_hz: float = 10.0,
+        max_rate_hz: float = 20.0,
+        map_rate_hz: float = 5.0,
         keep_open: bool = False,
     ) -> None:
         self._min_interval_s = 1.0 / max_rate_hz if max_rate_hz > 0 else 0.0
@@ -67,7 +67,7 @@ class LiveServer:
         self._keep_open = keep_open
         # simulation-thread state
         self._encoder = FrameEncoder()
-        self._last_emit = -math.inf
+        self._next_emit = -math.inf
         self._sent_map_version: int | None = None
         self._latch = [False, False, False]
         self._pending_path: list[list[float]] = []
@@ -103,13 +103,14 @@ class LiveServer:
         return self
 
     def _health(self) -> dict[str, Any]:
+        clients = list(self._clients)  # a snapshot: the loop thread adds and removes clients
         return {
             "mode": "live",
-            "clients": len(self._clients),
+            "clients": len(clients),
             "frames_seen": self.frames_seen,
             "frames_published": self.frames_published,
             "ended": self._ended,
-            "client_stats": [{"sent": c.sent, "dropped": c.dropped} for c in self._clients],
+            "client_stats": [{"sent": c.sent, "dropped": c.dropped} for c in clients],
         }
 
     # ------------------------------------------------------------------ simulation thread
@@ -127,9 +128,12 @@ class LiveServer:
             self._last_xy = (x, y)
         self._last_frame = frame
         now = time.monotonic()
-        if now - self._last_emit >= self._min_interval_s:
-            self._last_emit = now
-            self._emit(frame, map_due=now - self._last_map_emit >= self._map_interval_s)
+        if now >= self._next_emit:
+            # a schedule, not "interval since the last": ticks arriving with jitter still get
+            # the full rate, and after a stall it restarts from now (no burst)
+            interval = self._min_interval_s
+            self._next_emit = max(self._next_emit + interval, now + interval / 2)
+            self._emit(frame, map_due=now - self._last_map_emit >= self._map_interval_s * 0.9)
 
     def _emit(self, frame: Frame, map_due: bool = True) -> None:
         header = None
@@ -252,8 +256,6 @@ class LiveServer:
                 await sender
 
 
-def start_live(
-    host: str = "127.0.0.1", port: int = 8765, *, keep_open: bool = False
-) -> LiveServer:
+def start_live(host: str = "127.0.0.1", port: int = 8765, *, keep_open: bool = False) -> LiveServer:
     """Start the live dashboard and return it (a FrameSink); RunError if the port is taken."""
     return LiveServer(host, port, keep_open=keep_open).start()

@@ -103,7 +103,10 @@ def read_bag(path: str | Path, scan_topic: str = "/scan", odom_topic: str = "/od
     try:
         with Reader(p) as reader:
             by_topic = {c.topic: c for c in reader.connections}
-            for topic, kind, want in ((scan_topic, "scan", SCAN_TYPE), (odom_topic, "odom", ODOM_TYPE)):
+            for topic, kind, want in (
+                (scan_topic, "scan", SCAN_TYPE),
+                (odom_topic, "odom", ODOM_TYPE),
+            ):
                 if topic not in by_topic:
                     raise BagError(
                         f"{p}: no topic '{topic}'{did_you_mean(topic, by_topic)}; "
@@ -135,9 +138,13 @@ def read_bag(path: str | Path, scan_topic: str = "/scan", odom_topic: str = "/od
                 except (ValueError, struct.error):  # not fatal: the config mount is used
                     warnings.append(f"{p}: /tf_static unreadable; using the configured laser mount")
     except ReaderError as err:
-        raise BagError(f"{p}: not a readable ROS 1 bag ({err}); re-record or reindex it (rosbag reindex)") from None
+        raise BagError(
+            f"{p}: not a readable ROS 1 bag ({err}); re-record or reindex it (rosbag reindex)"
+        ) from None
     except (OSError, struct.error, ValueError, KeyError, IndexError) as err:
-        raise BagError(f"{p}: corrupt or truncated bag ({type(err).__name__}: {err}); re-record or reindex it") from None
+        raise BagError(
+            f"{p}: corrupt or truncated bag ({type(err).__name__}: {err}); re-record or reindex it"
+        ) from None
     return make_log(str(p), scans, odom, mount, warnings, scan_topic)
 
 
@@ -151,7 +158,9 @@ def make_log(
 ) -> RecordedLog:
     """Sort, check and pack scans and odometry into a `RecordedLog` (shared by the readers)."""
     if not scans:
-        raise BagError(f"{source}: no {scan_what} messages; record the laser or pass the right topic")
+        raise BagError(
+            f"{source}: no {scan_what} messages; record the laser or pass the right topic"
+        )
     if not odom:
         raise BagError(f"{source}: no odometry messages; the filter needs odometry")
     scans.sort(key=lambda s: s.stamp_s)
@@ -165,4 +174,6 @@ def make_log(
     arr = np.array(sorted(odom), dtype=np.float64)
     _, unique = np.unique(arr[:, 0], return_index=True)
     arr = arr[unique]
-    return RecordedLog(source, tuple(kept), arr[:, 0].copy(), arr[:, 1:].copy(), mount, tuple(warnings))
+    return RecordedLog(
+        source, tuple(kept), arr[:, 0].copy(), arr[:, 1:].copy(), mount, tuple(warnings)
+    )

@@ -45,7 +45,11 @@ def _flaser(f: list[str]) -> tuple[LaserScan, Pose2D, Pose2D]:
     r = [float(v) for v in f[2 : 2 + n]]
     x, y, th, ox, oy, oth, stamp = (float(v) for v in f[2 + n : 9 + n])
     inc = math.pi / (n - 1) if n > 1 else 0.0
-    return _scan(stamp, -math.pi / 2, inc, FLASER_RANGE_MAX_M, r), Pose2D(x, y, th), Pose2D(ox, oy, oth)
+    return (
+        _scan(stamp, -math.pi / 2, inc, FLASER_RANGE_MAX_M, r),
+        Pose2D(x, y, th),
+        Pose2D(ox, oy, oth),
+    )
 
 
 def _robotlaser(f: list[str]) -> tuple[LaserScan, Pose2D, Pose2D]:
@@ -69,7 +73,9 @@ def read_carmen(path: str | Path) -> RecordedLog:
     try:
         text = p.read_text(errors="replace")
     except OSError as err:
-        raise BagError(f"{p}: cannot read CARMEN log ({err.strerror}); pass a .log/.clf file") from None
+        raise BagError(
+            f"{p}: cannot read CARMEN log ({err.strerror}); pass a .log/.clf file"
+        ) from None
     scans: list[LaserScan] = []
     odom: list[tuple[float, float, float, float]] = []
     laser_odom: list[tuple[float, float, float, float]] = []

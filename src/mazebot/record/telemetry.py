@@ -1,16 +1,17 @@
 """The telemetry stream: its JSON-lines format, the recorder every run writes, and the reader.
 
 Format `mazebot-telemetry` version 1 (docs/telemetry.md): UTF-8 JSON, one object per line, each
-with a "type": first a "header", then "map" and "frame" records in time order (a map record
-comes before the first frame that refers to its `map_version`), and an "end" record when the
-run closed cleanly. The live dashboard sends exactly these objects over its WebSocket, so the
+with a "type": first a "header", then "map" and "frame" records in time order (a frame shows
+the most recent map record before it; maps are written when they changed, at most once per
+`map_period_s` of robot time, and once more at the end), and an "end" record when the run
+closed cleanly. The live dashboard sends exactly these objects over its WebSocket, so the
 replay server can stream a recording's lines unchanged.
 
 Guarantees: every line is strict JSON (non-finite numbers become null, numpy values become plain
 numbers and lists); maps are int8 grids compressed with zlib and base64-encoded; scan ranges are
 little-endian uint16 millimetres, 0 meaning no return (NaN); the recording is written to
 `telemetry.jsonl.part` and renamed to `telemetry.jsonl` on close, so a complete file is never
-half-written. The reader accepts a truncated last line (a run killed mid-write).
+half-written (`mazebot.record.telemetry_reader` reads both, and drops a torn last line).
 """
 
 from __future__ import annotations
@@ -28,6 +29,11 @@ import numpy as np
 from mazebot.mapping.grid import UNKNOWN, OccupancyGrid
 from mazebot.msgs import LaserScan, Pose2D, Twist
 from mazebot.telemetry import Frame
+
+try:  # optional: 5-6x faster serialisation, same output (strict JSON, NaN -> null)
+    import orjson as _orjson
+except ImportError:  # pragma: no cover - the standard library does the same, slower
+    _orjson = None
 
 FORMAT = "mazebot-telemetry"
 FORMAT_VERSION = 1
@@ -65,8 +71,7 @@ def _sanitise(obj: Any) -> Any:
     return obj
 
 
-def dumps(record: dict[str, Any]) -> str:
-    """Compact strict JSON for one record (no NaN/Infinity: those become null)."""
+def _dumps_std(record: dict[str, Any]) -> str:
     try:
         return json.dumps(record, separators=(",", ":"), allow_nan=False, default=_default)
     except ValueError:
@@ -77,13 +82,30 @@ def dumps(record: dict[str, Any]) -> str:
         )
 
 
+if _orjson is not None:
+    _OPTIONS = _orjson.OPT_SERIALIZE_NUMPY | _orjson.OPT_NON_STR_KEYS
+
+    def dumps(record: dict[str, Any]) -> str:
+        """Compact strict JSON for one record (no NaN/Infinity: those become null)."""
+        try:
+            return _orjson.dumps(record, default=_default, option=_OPTIONS).decode("utf-8")
+        except (TypeError, _orjson.JSONEncodeError):  # e.g. an int beyond 64 bits
+            return _dumps_std(record)
+
+else:
+
+    def dumps(record: dict[str, Any]) -> str:
+        """Compact strict JSON for one record (no NaN/Infinity: those become null)."""
+        return _dumps_std(record)
+
+
 def known_bounds(data: np.ndarray) -> tuple[int, int, int, int]:
     """(row0, col0, rows, cols) of the smallest rectangle holding every known cell."""
-    known = data != UNKNOWN
-    rows = np.flatnonzero(known.any(axis=1))
+    rows = np.flatnonzero(data.max(axis=1) > UNKNOWN)  # unknown (-1) is the smallest code
     if rows.size == 0:
         return 0, 0, 0, 0
-    cols = np.flatnonzero(known.any(axis=0))
+    band = data[rows[0] : rows[-1] + 1]
+    cols = np.flatnonzero(band.max(axis=0) > UNKNOWN)
     return int(rows[0]), int(cols[0]), int(rows[-1] - rows[0] + 1), int(cols[-1] - cols[0] + 1)
 
 
@@ -127,9 +149,11 @@ def decode_map(record: dict[str, Any], *, full: bool = False) -> OccupancyGrid:
 
 def encode_ranges(ranges: np.ndarray) -> str:
     """Ranges (m, NaN = no return) as base64 of little-endian uint16 millimetres, 0 = none."""
-    r = np.asarray(ranges, dtype=np.float64)
-    mm = np.where(np.isfinite(r) & (r > 0), np.rint(r * 1000.0), 0.0)
-    return base64.b64encode(np.clip(mm, 0, 65535).astype("<u2").tobytes()).decode("ascii")
+    mm = np.asarray(ranges, dtype=np.float64) * 1000.0
+    mm[~((mm > 0.0) & (mm < np.inf))] = 0.0  # NaN, ±inf (REP 117: no return), ≤ 0
+    np.minimum(mm, 65535.0, out=mm)  # beyond 65.5 m: clipped
+    mm += 0.5  # round to the nearest millimetre
+    return base64.b64encode(mm.astype("<u2").tobytes()).decode("ascii")
 
 
 def decode_ranges(text: str) -> np.ndarray:
@@ -220,7 +244,6 @@ class FrameEncoder:
             "extra": frame.extra,
         }
 
-
     def encode_text(
         self,
         frame: Frame,
@@ -231,6 +254,8 @@ class FrameEncoder:
         """`dumps(encode(...))`, faster: the JSON of a large list in `strategy_state` (the
         perception grid, a frontier list) is reused while the strategy sends an equal list."""
         rec = self.encode(frame, include_scan=include_scan, bumpers=bumpers)
+        if _orjson is not None:
+            return dumps(rec)  # fast enough as it is
         state = frame.strategy_state
         spliced: list[tuple[str, str]] = []
         if state:

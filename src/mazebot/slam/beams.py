@@ -56,6 +56,4 @@ def prepare(scan: LaserScan, cfg: SlamConfig) -> Beams:
     m = _even(m, cfg.match_beams)
     cm, sm = np.cos(ang[m]), np.sin(ang[m])
     back = r[m] - cfg.resolution_m * 1.4142
-    return Beams(
-        rr * c, rr * s, hit[use].copy(), r[m] * cm, r[m] * sm, back * cm, back * sm
-    )
+    return Beams(rr * c, rr * s, hit[use].copy(), r[m] * cm, r[m] * sm, back * cm, back * sm)

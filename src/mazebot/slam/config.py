@@ -34,12 +34,27 @@ class SlamConfig(BaseModel):
     live_angular_update_rad: float = Field(
         0.1, ge=0, description="live mapper: rotation between processed scans, rad"
     )
-    srr: float = Field(0.1, ge=0, description="translation σ per metre of translation, m/m")
-    srt: float = Field(0.2, ge=0, description="rotation σ per metre of translation, rad/m")
-    str_: float = Field(
-        0.1, ge=0, alias="str", description="translation σ per radian of rotation, m/rad"
+    live_proposal: Literal["gaussian", "mode"] = Field(
+        "gaussian", description="live mapper: the proposal (see `proposal`)"
     )
-    stt: float = Field(0.2, ge=0, description="rotation σ per radian of rotation, rad/rad")
+    live_match_from: Literal["sample", "odometry"] = Field(
+        "odometry", description="live mapper: where matching starts (see `match_from`)"
+    )
+    live_odometry_weight: float = Field(
+        1.0, ge=0, description="live mapper: see `odometry_weight` (narrow FOV: trust odometry)"
+    )
+    live_noise_scale: float = Field(
+        0.3,
+        gt=0,
+        description="live mapper: factor on srr, srt, str, stt and the σ floors (the TurtleBot's "
+        "wheel + gyro odometry is far better than a Radish log's), 1",
+    )
+    srr: float = Field(0.05, ge=0, description="translation σ per metre of translation, m/m")
+    srt: float = Field(0.1, ge=0, description="rotation σ per metre of translation, rad/m")
+    str_: float = Field(
+        0.05, ge=0, alias="str", description="translation σ per radian of rotation, m/rad"
+    )
+    stt: float = Field(0.1, ge=0, description="rotation σ per radian of rotation, rad/rad")
     min_sigma_m: float = Field(0.005, gt=0, description="floor of the translation σ, m")
     min_sigma_rad: float = Field(0.005, gt=0, description="floor of the rotation σ, rad")
     usable_range_m: float = Field(
@@ -52,6 +67,21 @@ class SlamConfig(BaseModel):
     map_beams: int = Field(180, ge=3, description="at most this many beams folded into the maps")
     lstep_m: float = Field(0.05, gt=0, description="first translation step of the matcher, m")
     astep_rad: float = Field(0.05, gt=0, description="first rotation step of the matcher, rad")
+    match_from: Literal["sample", "odometry"] = Field(
+        "sample",
+        description="start each particle's match at its motion-model sample (gmapping) or at "
+        "its odometry prediction (Grisetti 2007; diversity then comes from the proposal)",
+    )
+    odometry_weight: float = Field(
+        0.0,
+        ge=0,
+        description="weight of the odometry prior in the matcher's objective (score − "
+        "w² · Mahalanobis² / 2 to the odometry prediction; 0 = pure scan matching), √score",
+    )
+    yaw_starts: int = Field(
+        0, ge=0, le=20, description="headings tried each side of the start before climbing"
+    )
+    yaw_start_step_rad: float = Field(0.01, gt=0, description="spacing of those headings, rad")
     match_levels: int = Field(5, ge=1, le=12, description="step halvings of the matcher")
     sigma_score_m: float = Field(0.05, gt=0, description="σ of the matcher's score kernel, m")
     sigma_lik_m: float = Field(0.075, gt=0, description="σ of the beam likelihood, m")
@@ -65,15 +95,20 @@ class SlamConfig(BaseModel):
         0.15, ge=0, le=1, description="keep the odometry pose when score < this × beams"
     )
     likelihood_gain: float = Field(
-        0.02, gt=0, description="weight = gain × log-likelihood (beams are correlated), 1"
+        0.08, gt=0, description="weight = gain × log-likelihood (beams are correlated), 1"
     )
     proposal: Literal["gaussian", "mode"] = Field(
-        "gaussian",
+        "mode",
         description="gaussian: draw from the Gaussian fitted around the match (improved "
         "proposal); mode: take the matched pose",
     )
     lattice_m: float = Field(0.02, gt=0, description="spacing of the proposal lattice, m")
     lattice_rad: float = Field(0.01, gt=0, description="spacing of the proposal lattice, rad")
+    track: bool = Field(
+        False,
+        description="offline: match every scan between filter updates against the best "
+        "particle's map and give the filter these scan-matched increments as odometry",
+    )
     refine: Literal["none", "skipped", "all"] = Field(
         "skipped",
         description="offline: after the run, match the scans the filter skipped (or all) "

@@ -66,7 +66,14 @@ class ParticleFilter:
         self._grid: OccupancyGrid | None = None
         self._grid_version = -1
         self._prm = np.array(
-            [cfg.occ_threshold, cfg.sigma_score_m**2, cfg.sigma_lik_m**2, cfg.null_lik]
+            [
+                cfg.occ_threshold,
+                cfg.sigma_score_m**2,
+                cfg.sigma_lik_m**2,
+                cfg.null_lik,
+                cfg.yaw_starts,
+                cfg.yaw_start_step_rad,
+            ]
         )
 
     @property
@@ -141,8 +148,9 @@ class ParticleFilter:
             )
             poses, dlogw, _scores = match_all(
                 self.pool.tables, self.pool.cells, self.pool.res, self.pool.origin_m,
-                self.pool.tile, predicted, prior, self.mount, beams.match_x, beams.match_y,
+                self.pool.tile, prior if cfg.match_from == "odometry" else predicted, prior, self.mount, beams.match_x, beams.match_y,
                 beams.free_x, beams.free_y, self._prm, steps, sigma, normals,
+                cfg.odometry_weight / sigma,
             )  # fmt: skip
         else:  # nothing to match against: odometry only, weights unchanged
             poses, dlogw = predicted, np.zeros(n)
@@ -205,6 +213,8 @@ class ParticleFilter:
             p = self.pool
             data, tx0, ty0 = render(p.tables[self.best], p.cells, p.tile, self.cfg.occ_threshold)
             span = p.tile * p.res
-            self._grid = OccupancyGrid(p.res, p.origin_m + tx0 * span, p.origin_m + ty0 * span, data)
+            self._grid = OccupancyGrid(
+                p.res, p.origin_m + tx0 * span, p.origin_m + ty0 * span, data
+            )
             self._grid_version = self.map_version
         return self._grid

@@ -33,7 +33,7 @@ class OdometryLookup:
     """Odometry interpolated at a list of stamps (see `odometry_at`)."""
 
     xyyaw: np.ndarray  # (n, 3)
-    gap_s: np.ndarray  # (n,) length of the odometry gap each stamp falls into (0 when inside)
+    gap_s: np.ndarray  # (n,) length of the odometry interval each stamp falls into (0 on a sample)
 
 
 def odometry_at(log: RecordedLog, stamps_s: np.ndarray) -> OdometryLookup:
@@ -56,4 +56,5 @@ def odometry_at(log: RecordedLog, stamps_s: np.ndarray) -> OdometryLookup:
     lo = t[np.clip(idx - 1, 0, n - 1)]
     hi = t[np.clip(idx, 0, n - 1)]
     gap = np.where(idx <= 0, t[0] - q, np.where(idx >= n, q - t[-1], hi - lo))
+    gap = np.where(hi == q, 0.0, gap)  # a stamp on a sample needs no interpolation
     return OdometryLookup(np.stack([x, y, a], axis=1), np.maximum(gap, 0.0))

@@ -16,7 +16,28 @@ import numpy as np
 from mazebot.mapping.base import register_mapper
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import LaserScan, Odometry, Pose2D
+from mazebot.slam.config import SlamConfig
 from mazebot.slam.filter import ParticleFilter
+
+
+def live_config(c: SlamConfig) -> SlamConfig:
+    """The filter settings of the live mapper: the `live_*` fields override their offline twins."""
+    k = c.live_noise_scale
+    return c.model_copy(
+        update={
+            "linear_update_m": c.live_linear_update_m,
+            "angular_update_rad": c.live_angular_update_rad,
+            "proposal": c.live_proposal,
+            "match_from": c.live_match_from,
+            "odometry_weight": c.live_odometry_weight,
+            "srr": k * c.srr,
+            "srt": k * c.srt,
+            "str_": k * c.str_,
+            "stt": k * c.stt,
+            "min_sigma_m": k * c.min_sigma_m,
+            "min_sigma_rad": k * c.min_sigma_rad,
+        }
+    )
 
 
 @register_mapper("slam")
@@ -24,18 +45,15 @@ class SlamMapper:
     name: ClassVar[str] = "slam"
     needs_truth: ClassVar[bool] = False
 
-    def __init__(self, config, rng: np.random.Generator) -> None:  # noqa: ANN001 (MazebotConfig)
+    def __init__(self, config, rng: np.random.Generator) -> None:
         self.config = config
-        self.slam_config = config.slam.model_copy(
-            update={
-                "linear_update_m": config.slam.live_linear_update_m,
-                "angular_update_rad": config.slam.live_angular_update_rad,
-            }
-        )
+        self.slam_config = live_config(config.slam)
         self.rng = rng
         self.mount = Pose2D(config.laser.mount_x_m, 0.0, 0.0)
         self.filter: ParticleFilter | None = None
-        self._empty = OccupancyGrid(config.slam.resolution_m, 0.0, 0.0, np.full((1, 1), -1, np.int8))
+        self._empty = OccupancyGrid(
+            config.slam.resolution_m, 0.0, 0.0, np.full((1, 1), -1, np.int8)
+        )
 
     def update(self, odom: Odometry, scan: LaserScan | None, truth: Pose2D | None = None) -> Pose2D:
         if scan is not None:

@@ -34,8 +34,11 @@ def _cell(table, cells, gx, gy, shift, side):  # pragma: no cover - numba
 
 
 @nb.njit(cache=True)
-def evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm):  # pragma: no cover
-    """(score, log-likelihood, matched beams) of one pose; prm = occ, σ_s², σ_l², null_lik."""
+def evaluate(
+    table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm
+):  # pragma: no cover
+    """(score, log-likelihood, matched beams) of one pose; prm = occ, σ_s², σ_l², null_lik
+    (then yaw_starts, yaw_start_step_rad for the climber)."""
     occ, s2s, s2l, null_lik = prm[0], prm[1], prm[2], prm[3]
     side = table.shape[0]
     shift = 0
@@ -84,10 +87,7 @@ def evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, pr
                 h = cells[t, iy, ix, 1]
                 if v <= 0.0 or h <= occ * v:
                     continue
-                if same and fsame:
-                    ft = ht0
-                else:
-                    ft = _cell(table, cells, hx + dx, hy + dy, shift, side)
+                ft = ht0 if same and fsame else _cell(table, cells, hx + dx, hy + dy, shift, side)
                 if ft >= 0:
                     fiy = (hy + dy) & mask
                     fix = (hx + dx) & mask
@@ -108,10 +108,50 @@ def evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, pr
     return score, lik, n
 
 
+@nb.njit(cache=True, inline="always")
+def _penalty(x, y, a, prior, isig):  # pragma: no cover - numba
+    ex = (x - prior[0]) * isig[0]
+    ey = (y - prior[1]) * isig[1]
+    ea = (a - prior[2]) * isig[2]
+    return 0.5 * (ex * ex + ey * ey + ea * ea)
+
+
 @nb.njit(cache=True)
-def _climb(table, cells, res, origin, tile, pose, mount, bx, by, fx, fy, prm, lstep, astep, levels):  # pragma: no cover
+def _climb(
+    table,
+    cells,
+    res,
+    origin,
+    tile,
+    pose,
+    mount,
+    bx,
+    by,
+    fx,
+    fy,
+    prm,
+    lstep,
+    astep,
+    levels,
+    prior,
+    isig,
+):  # pragma: no cover
+    """Hill-climb score − ½ Σ ((pose − prior) · isig)² (isig = 0: no odometry prior)."""
     x, y, a = pose[0], pose[1], pose[2]
     best, _l, _n = evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm)
+    best -= _penalty(x, y, a, prior, isig)
+    # a coarse search over the heading first: far beams only match near the right heading
+    nstart = int(prm[4])
+    a0 = a
+    for k in range(-nstart, nstart + 1):
+        if k == 0:
+            continue
+        ca = a0 + k * prm[5]
+        sc, _l, _n = evaluate(table, cells, res, origin, tile, x, y, ca, mount, bx, by, fx, fy, prm)
+        sc -= _penalty(x, y, ca, prior, isig)
+        if sc > best:
+            best = sc
+            a = ca
     lvl = 0
     ls = lstep
     asz = astep
@@ -132,7 +172,10 @@ def _climb(table, cells, res, origin, tile, pose, mount, bx, by, fx, fy, prm, ls
                 ca += asz
             else:
                 ca -= asz
-            sc, _l, _n = evaluate(table, cells, res, origin, tile, cx, cy, ca, mount, bx, by, fx, fy, prm)
+            sc, _l, _n = evaluate(
+                table, cells, res, origin, tile, cx, cy, ca, mount, bx, by, fx, fy, prm
+            )
+            sc -= _penalty(cx, cy, ca, prior, isig)
             if sc > bs:
                 bs = sc
                 bx_, by_, ba_ = cx, cy, ca
@@ -148,13 +191,30 @@ def _climb(table, cells, res, origin, tile, pose, mount, bx, by, fx, fy, prm, ls
 
 @nb.njit(cache=True)
 def match_all(
-    tables, cells, res, origin, tile, predicted, prior, mount, bx, by, fx, fy, prm, steps, sigma, normals
+    tables,
+    cells,
+    res,
+    origin,
+    tile,
+    predicted,
+    prior,
+    mount,
+    bx,
+    by,
+    fx,
+    fy,
+    prm,
+    steps,
+    sigma,
+    normals,
+    isig,
 ):  # pragma: no cover - numba
     """Match every particle; returns (poses (N,3), log-weight increments (N,), scores (N,)).
 
     steps = lstep_m, astep_rad, levels, min_score, lattice_m, lattice_rad, gain, use_lattice;
     prior (N,3) is each particle's odometry prediction and sigma (N,3) its motion-model σ
-    (x, y, yaw), the Gaussian prior of the lattice; normals (N,3) are standard normal draws for the proposal.
+    (x, y, yaw), the Gaussian prior of the lattice; isig (N,3) = odometry_weight / σ weighs the
+    same prior inside the climb (0: none); normals (N,3) are standard normal draws for the proposal.
     """
     n = predicted.shape[0]
     out = np.empty((n, 3))
@@ -165,17 +225,37 @@ def match_all(
     for p in range(n):
         table = tables[p]
         x, y, a, sc = _climb(
-            table, cells, res, origin, tile, predicted[p], mount, bx, by, fx, fy, prm, lstep, astep, levels
+            table,
+            cells,
+            res,
+            origin,
+            tile,
+            predicted[p],
+            mount,
+            bx,
+            by,
+            fx,
+            fy,
+            prm,
+            lstep,
+            astep,
+            levels,
+            prior[p],
+            isig[p],
         )
         scores[p] = sc
         if sc < min_score:  # matching failed: keep the odometry sample
             x, y, a = predicted[p, 0], predicted[p, 1], predicted[p, 2]
-            _s, lk, _n = evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm)
+            _s, lk, _n = evaluate(
+                table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm
+            )
             out[p, 0], out[p, 1], out[p, 2] = x, y, a
             dlogw[p] = gain * lk
             continue
         if use_lattice < 0.5:
-            _s, lk, _n = evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm)
+            _s, lk, _n = evaluate(
+                table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm
+            )
             out[p, 0], out[p, 1], out[p, 2] = x, y, a
             dlogw[p] = gain * lk
             continue
@@ -189,7 +269,9 @@ def match_all(
                     px = x + i * dl
                     py = y + j * dl
                     pa = a + q * da
-                    _s, lk, _n = evaluate(table, cells, res, origin, tile, px, py, pa, mount, bx, by, fx, fy, prm)
+                    _s, lk, _n = evaluate(
+                        table, cells, res, origin, tile, px, py, pa, mount, bx, by, fx, fy, prm
+                    )
                     ex = (px - prior[p, 0]) / sigma[p, 0]
                     ey = (py - prior[p, 1]) / sigma[p, 1]
                     ea = (pa - prior[p, 2]) / sigma[p, 2]
@@ -225,10 +307,30 @@ def match_all(
 
 
 @nb.njit(cache=True)
-def refine(table, cells, res, origin, tile, pose, mount, bx, by, fx, fy, prm, lstep, astep, levels, min_score):  # pragma: no cover
+def refine(
+    table,
+    cells,
+    res,
+    origin,
+    tile,
+    pose,
+    mount,
+    bx,
+    by,
+    fx,
+    fy,
+    prm,
+    lstep,
+    astep,
+    levels,
+    min_score,
+):  # pragma: no cover
     """Match one scan against one (final) map from `pose`; returns the pose and whether the
     match was good enough (score ≥ min_score) to replace it."""
-    x, y, a, sc = _climb(table, cells, res, origin, tile, pose, mount, bx, by, fx, fy, prm, lstep, astep, levels)
+    x, y, a, sc = _climb(
+        table, cells, res, origin, tile, pose, mount, bx, by, fx, fy, prm, lstep, astep, levels,
+        pose, np.zeros(3),
+    )  # fmt: skip
     out = np.empty(3)
     ok = sc >= min_score
     if ok:

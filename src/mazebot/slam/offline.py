@@ -2,10 +2,13 @@
 
 `run_log` feeds every scan, with the odometry interpolated at its stamp, to a `ParticleFilter`.
 Scans whose stamp falls into an odometry gap longer than `max_odom_gap_s` (or outside the
-odometry's span) are not given to the filter; they, like every scan the filter skipped under its
-motion thresholds, get the best particle's last corrected pose composed with the odometry since
-(``pose = corrected_k ⊕ (odom_k⁻¹ ⊕ odom_scan)``). Poses are in the map frame (the base pose at
-the first processed scan). Warnings (gaps, scans without hits) are returned, never raised.
+odometry's span) are not given to the filter. Every scan the filter did not process gets the
+best particle's last corrected pose composed with the odometry since
+(``pose = corrected_k ⊕ (odom_k⁻¹ ⊕ odom_scan)``); with `refine` ("skipped", the default) that
+pose is then the start of one scan match against the best particle's final map (kept only when
+the match scores at least `min_score_frac`). With `track` the odometry the filter sees between
+updates is itself scan-matched. Poses are in the map frame (the base pose at the first
+processed scan). Warnings (gaps, scans without hits) are returned, never raised.
 """
 
 from __future__ import annotations
@@ -48,7 +51,7 @@ def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def refine_poses(pf: ParticleFilter, scans, poses: np.ndarray, todo: np.ndarray) -> np.ndarray:  # noqa: ANN001
+def refine_poses(pf: ParticleFilter, scans, poses: np.ndarray, todo: np.ndarray) -> np.ndarray:
     """Match scans `todo` against the best particle's final map, starting from `poses`."""
     cfg, pool = pf.cfg, pf.pool
     table = pool.tables[pf.best]
@@ -63,6 +66,37 @@ def refine_poses(pf: ParticleFilter, scans, poses: np.ndarray, todo: np.ndarray)
             cfg.min_score_frac * len(b.match_x),
         )  # fmt: skip
     return out
+
+
+class _Tracker:
+    """Scan-to-map matching of the scans between filter updates, against the best particle's
+    map: it turns raw odometry increments into scan-matched ones (the filter's motion input)."""
+
+    def __init__(self, pf: ParticleFilter) -> None:
+        self.pf = pf
+        self.pose = np.zeros(3)
+
+    def reset(self) -> None:
+        self.pose = self.pf.poses[self.pf.best].copy()
+
+    def step(self, d: np.ndarray, scan) -> np.ndarray:
+        """Matched increment for raw increment d (d itself when the match fails or no motion)."""
+        if abs(d[0]) + abs(d[1]) < 1e-3 and abs(d[2]) < 1e-3:
+            return d
+        pf, cfg, pool = self.pf, self.pf.cfg, self.pf.pool
+        pred = _compose(self.pose[None], d[None])[0]
+        b = prepare(scan, cfg)
+        if len(b.match_x) < 3:
+            self.pose = pred
+            return d
+        new, _ok = refine(
+            pool.tables[pf.best], pool.cells, pool.res, pool.origin_m, pool.tile, pred, pf.mount,
+            b.match_x, b.match_y, b.free_x, b.free_y, pf._prm, cfg.lstep_m, cfg.astep_rad,
+            cfg.match_levels, cfg.min_score_frac * len(b.match_x),
+        )  # fmt: skip
+        out = _relative(self.pose[None], new[None])[0]
+        self.pose = new
+        return out
 
 
 def run_log(
@@ -87,32 +121,46 @@ def run_log(
     pf = ParticleFilter(cfg, rng, mount)
     step_of_scan = np.full(len(scans), -1, dtype=np.int64)  # last processed step at or before
     processed = np.zeros(len(scans), dtype=bool)
+    vodom = odom.copy()  # the odometry the filter sees (scan-matched when cfg.track)
     step_scan: list[int] = []
     empty = 0
+    tracker = _Tracker(pf) if cfg.track else None
+    prev = None
     for i, scan in enumerate(scans):
         if usable[i]:
-            o = Pose2D(*odom[i])
-            before = pf.steps + (pf.last_odom is not None)
-            if pf.step(o, scan):
+            if prev is not None:
+                d = _relative(odom[prev][None], odom[i][None])[0]
+                if tracker is not None and pf.last_odom is not None:
+                    d = tracker.step(d, scan)
+                vodom[i] = _compose(vodom[prev][None], d[None])[0]
+            prev = i
+            if pf.step(Pose2D(*vodom[i]), scan):
                 processed[i] = True
                 step_scan.append(i)
+                if tracker is not None:
+                    tracker.reset()
             elif pf.last_odom is None:
                 empty += 1
-            del before
+        elif prev is not None:
+            vodom[i] = _compose(vodom[prev][None], _relative(odom[prev][None], odom[i][None]))[0]
         step_of_scan[i] = len(step_scan) - 1
         if progress is not None and (i % 50 == 0 or i == len(scans) - 1):
             progress(i + 1, len(scans), pf)
     if empty:
-        warnings.append(f"{log.source}: {empty} scan(s) before the first scan with hits were skipped")
+        warnings.append(
+            f"{log.source}: {empty} scan(s) before the first scan with hits were skipped"
+        )
     traj = pf.trajectory()  # row k = pose at processed step k (row 0 = first processed scan)
     poses = np.zeros((len(scans), 3))
     if step_scan:
         k = np.maximum(step_of_scan, 0)
         ref = np.array(step_scan)[k]
-        rel = _relative(odom[ref], odom)
+        rel = _relative(vodom[ref], vodom)
         poses = _compose(traj[k], rel)
         if cfg.refine != "none":
-            todo = np.flatnonzero(~processed if cfg.refine == "skipped" else np.ones(len(scans), bool))
+            todo = np.flatnonzero(
+                ~processed if cfg.refine == "skipped" else np.ones(len(scans), bool)
+            )
             poses = refine_poses(pf, scans, poses, todo)
     return SlamResult(
         stamps, poses, processed, pf.grid(), pf.steps, pf.resamples, pf.pool.tiles_in_use,

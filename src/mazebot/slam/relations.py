@@ -42,7 +42,9 @@ def parse_relations(text: str, source: str = "relations") -> np.ndarray:
         if not f or f[0].startswith("#"):
             continue
         if len(f) < 8:
-            raise BagError(f"{source}: line {no}: expected 't1 t2 x y z roll pitch yaw', got {len(f)} fields")
+            raise BagError(
+                f"{source}: line {no}: expected 't1 t2 x y z roll pitch yaw', got {len(f)} fields"
+            )
         try:
             v = [float(x) for x in f[:8]]
         except ValueError:
@@ -74,7 +76,11 @@ def relation_error(
     st, ps = stamps_s[order], poses[order]
 
     def lookup(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        i = np.clip(np.searchsorted(st, t), 1, len(st) - 1) if len(st) > 1 else np.zeros(len(t), int)
+        i = (
+            np.clip(np.searchsorted(st, t), 1, len(st) - 1)
+            if len(st) > 1
+            else np.zeros(len(t), int)
+        )
         left = np.maximum(i - 1, 0)
         j = np.where(np.abs(st[left] - t) <= np.abs(st[i] - t), left, i)
         return j, np.abs(st[j] - t) <= tolerance_s
@@ -94,5 +100,10 @@ def relation_error(
         nan = math.nan
         return RelationError(nan, nan, nan, nan, 0, int((~ok).sum()))
     return RelationError(
-        float(et.mean()), float(et.std()), float(er.mean()), float(er.std()), len(et), int((~ok).sum())
+        float(et.mean()),
+        float(et.std()),
+        float(er.mean()),
+        float(er.std()),
+        len(et),
+        int((~ok).sum()),
     )

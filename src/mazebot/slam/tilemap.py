@@ -8,7 +8,7 @@ writes to a shared tile. Cells are counters as in gmapping: occupancy = hits / v
 mean hit point gives the matcher sub-cell precision.
 
 The table covers a square of ``extent_m`` centred on the map frame's origin (the start pose);
-writes outside it are dropped. The pool grows (doubling) from Python before each batch of
+writes outside it are dropped. The pool grows (by half) from Python before each batch of
 writes, sized by an upper bound on the tiles the batch can touch, so kernels never run out.
 """
 
@@ -36,7 +36,7 @@ class TilePool:
         self.refc = np.zeros(0, dtype=np.int32)
         self.free = np.zeros(0, dtype=np.int32)
         self.top = np.zeros(1, dtype=np.int64)  # number of ids on the free stack
-        self.reserve(64)
+        self.reserve(1024)  # 16 MB at 32-cell tiles: no growth during a contest run
 
     @property
     def tiles_in_use(self) -> int:
@@ -47,11 +47,11 @@ class TilePool:
         return int(self.cells.nbytes + self.tables.nbytes + self.refc.nbytes + self.free.nbytes)
 
     def reserve(self, needed: int) -> None:
-        """Make sure at least `needed` tiles are free (grows the pool by doubling)."""
+        """Make sure at least `needed` tiles are free (grows the pool by half its size or more)."""
         if self.top[0] >= needed:
             return
         cap = len(self.refc)
-        new_cap = max(2 * cap, cap + needed - int(self.top[0]) + 64)
+        new_cap = max(cap + cap // 2, cap + needed - int(self.top[0]) + 64)
         cells = np.zeros((new_cap, self.tile, self.tile, 4), dtype=np.float32)
         cells[:cap] = self.cells
         self.cells = cells
