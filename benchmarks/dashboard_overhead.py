@@ -12,9 +12,12 @@ three variants, interleaved over the repetitions so machine load hits them alike
 The live overhead is median(live) / median(recorder) − 1: what `--live` adds to a normal run.
 Because wall times on a shared machine are noisy, the script also measures the streaming's own
 CPU time directly: what the live sink spends in the simulation thread plus everything the
-server thread does (per-thread CPU clocks), as a share of the run's CPU time. Usage:
+server thread does (per-thread CPU clocks), as a share of the run's CPU time, and runs a
+paired test: within one run the live sink is switched on and off every `--window` ticks and
+each tick's wall time is booked to its state, so load swings hit both states alike. Usage:
 
     .venv/bin/python benchmarks/dashboard_overhead.py [--reps 7] [--time 480] [--seed 1]
+        [--paired 5] [--window 100]
 """
 
 from __future__ import annotations
@@ -117,6 +120,56 @@ def run_variant(spec: RunSpec, variant: str) -> dict[str, Any]:
         return out
 
 
+class Paired:
+    """Paired measurement in one run: the live sink is switched on and off every `window`
+    ticks, and each tick's wall and CPU time (from one frame to the next: simulation, mapper,
+    strategy, governor and every sink) is booked to the state it ran in. Machine load then
+    hits both states alike, so the difference is the streaming's cost."""
+
+    def __init__(self, live: FrameSink, window: int) -> None:
+        self.live, self.window = live, window
+        self.tick = 0
+        self.last: tuple[float, float] | None = None
+        self.wall: dict[bool, list[float]] = {True: [], False: []}
+        self.cpu: dict[bool, list[float]] = {True: [], False: []}
+        self.on = False
+
+    def on_frame(self, frame: Frame) -> None:
+        now = (time.perf_counter(), time.thread_time())
+        if self.last is not None:  # the tick that just ended ran in state self.on
+            self.wall[self.on].append(now[0] - self.last[0])
+            self.cpu[self.on].append(now[1] - self.last[1])
+        self.on = (self.tick // self.window) % 2 == 1
+        if self.on:
+            self.live.on_frame(frame)
+        self.tick += 1
+        self.last = (time.perf_counter(), time.thread_time())
+        # the time spent above is booked to the next tick's state: close enough, as both
+        # states share it
+
+    def close(self) -> None:
+        self.live.close()
+
+
+def run_paired(spec: RunSpec, window: int) -> Paired:
+    with tempfile.TemporaryDirectory() as tmp:
+        live = LiveServer("127.0.0.1", 0).start()
+        client = subprocess.Popen(
+            [sys.executable, "-c", CLIENT, f"ws://127.0.0.1:{live.port}/ws"],
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        while httpx.get(live.url + "healthz").json()["clients"] < 1:
+            time.sleep(0.05)
+        paired = Paired(live, window)
+        recorder = TelemetryRecorder(tmp)
+        run_episode(spec, sinks=[paired, recorder], realtime=False)
+        recorder.close()
+        paired.close()
+        client.communicate(timeout=60)
+        return paired
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reps", type=int, default=7)
@@ -124,6 +177,8 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--strategy", default="grid")
     ap.add_argument("--mapper", default="odom")
+    ap.add_argument("--paired", type=int, default=5, help="paired runs (0: none)")
+    ap.add_argument("--window", type=int, default=100, help="ticks per on/off window")
     args = ap.parse_args()
     world = random_world(args.seed)
     run_episode(RunSpec(world, strategy=args.strategy, mapper=args.mapper, time_s=5.0))  # warm-up
@@ -166,6 +221,25 @@ def main() -> None:
         f"{stream:.3f} s = {100 * stream / cmed['recorder']:.1f} % of a recorder run's cpu"
     )
     print("budget: live vs recorder ≤ +10 % wall")
+    if args.paired:
+        walls_on: list[float] = []
+        walls_off: list[float] = []
+        cpus_on: list[float] = []
+        cpus_off: list[float] = []
+        for _ in range(args.paired):
+            p = run_paired(spec, args.window)
+            walls_on += p.wall[True]
+            walls_off += p.wall[False]
+            cpus_on += p.cpu[True]
+            cpus_off += p.cpu[False]
+        w_on, w_off = statistics.fmean(walls_on), statistics.fmean(walls_off)
+        c_on, c_off = statistics.fmean(cpus_on), statistics.fmean(cpus_off)
+        print(
+            f"paired ({args.paired} runs, live switched every {args.window} ticks, "
+            f"{len(walls_on)} ticks on / {len(walls_off)} off): mean tick "
+            f"{1e6 * w_off:.0f} → {1e6 * w_on:.0f} µs wall ({100 * (w_on / w_off - 1):+.1f} %), "
+            f"{1e6 * c_off:.0f} → {1e6 * c_on:.0f} µs cpu ({100 * (c_on / c_off - 1):+.1f} %)"
+        )
 
 
 if __name__ == "__main__":

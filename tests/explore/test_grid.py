@@ -66,6 +66,9 @@ def test_registered_and_telemetry_is_json():
     assert len(tele["perception_grid"]) == 20 and len(tele["perception_grid"][0]) == 20
     assert len(tele["neighbour_scores"]) == 8
     assert tele["robot_cell"] == [MID, MID] and 0 <= tele["direction"] <= 7
+    assert tele["perception_grid"][MID][MID] == 1 and tele["perception_grid_version"] == 1
+    again = s.step(obs(0.1), MAP, 0.1).telemetry
+    assert again["perception_grid_version"] == 1  # nothing changed
     for key in ("mode", "posX", "posY", "yaw", "grid_x", "grid_y", "bumper_maneuver"):
         assert key in tele
 

@@ -262,6 +262,7 @@ class GridExplorer:
     def _telemetry(self, mode: str) -> dict[str, Any]:
         return {
             "perception_grid": self.pg.to_list(),
+            "perception_grid_version": self.pg.version,
             "perception_grid_layout": "[grid_x][grid_y]; x = start heading; -1 unexplored, "
             "-2 blocked, k >= 1 visits",
             "perception_codes": {"unexplored": UNEXPLORED, "blocked": BLOCKED},

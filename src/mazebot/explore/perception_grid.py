@@ -48,6 +48,7 @@ class PerceptionGrid:
         self.cell_m = cell_m
         self.max_visits = max_visits
         self.cells = np.full((size, size), UNEXPLORED, dtype=np.int16)
+        self.version = 0  # increments whenever a cell changes (sinks may skip unchanged grids)
 
     def cell_of(self, x_m: float, y_m: float) -> tuple[int, int]:
         """(gx, gy) of a position in the odometry frame (may lie outside the grid)."""
@@ -85,6 +86,7 @@ class PerceptionGrid:
         nx, ny = self.neighbour(gx, gy, direction)
         if self.inside(nx, ny) and self.cells[nx, ny] == UNEXPLORED:
             self.cells[nx, ny] = BLOCKED
+            self.version += 1
             return True
         return False
 
@@ -96,9 +98,11 @@ class PerceptionGrid:
         v = int(self.cells[gx, gy])
         if v == UNEXPLORED:
             self.cells[gx, gy] = 1
+            self.version += 1
             return 1
         if v >= 1 and entered and v < self.max_visits:
             self.cells[gx, gy] = v + 1
+            self.version += 1
             return v + 1
         return None
 

@@ -5,17 +5,21 @@ beside the robot) and from the current scan (NaN beams ahead mean "closer than 0
 Modes:
 
 - ``seek``: no wall yet: drive straight until something is ahead or on the right.
-- ``follow``: a feedback law on the nearest obstacle point on the right (sector −120°…−20°; points behind do not pull):
-  ω = −k_dist·(d − target) + k_bearing·(β + 90°), plus a push away from anything closer than
-  ``0.8·target`` on the left. Following the nearest *point* rather than a fitted line makes
-  cylinders and convex corners smooth arcs (no oscillation: the bearing term damps the
-  distance term).
-- ``turn``: something ahead within ``front_stop_m``: turn left in place until clear.
+- ``follow``: a feedback law on the nearest obstacle surface on the right (sector −120°…−20°:
+  points behind do not pull): ω = −k_dist·(d − target) + k_bearing·(β + 90°), plus a push
+  away from anything closer than ``0.8·target`` on the left; right turns limited to
+  ``max_right_radps`` (no tight spins). Following the nearest *surface* rather than a fitted
+  line makes cylinders and convex corners smooth arcs (the bearing term damps the distance term).
+- every mode keeps to headings whose corridor (``front_stop_m`` long, robot width +
+  ``side_margin_m`` each side) is clear; a wanted heading that is not is replaced by the free one
+  nearest to it on the way from straight ahead.
+- ``turn``: the corridor ahead is blocked: turn left in place until a longer one is clear.
 - ``find``: the right wall was lost (a convex corner or the end of an obstacle): arc right
   with radius ``search_radius_m`` until a wall is back; after a full circle, ``seek``.
-- ``escape``: no progress (moved < ``progress_m`` within ``progress_window_s``) or back on
-  its own path after ``loop_s`` (circling an island or the whole arena again): turn towards the
-  longest clear corridor, go straight, then ``seek`` a new wall.
+- ``escape``/``leave``: no progress (moved < ``progress_m`` within ``progress_window_s``) or
+  back on its own path after ``loop_s`` (circling an island or the whole arena again): pick
+  the heading with the longest clear corridor (preferring away from the recent path) and head
+  for a goal ``leave_m`` along it, then ``seek`` a new wall.
 - ``bumper``: back off, turn left; the contact point is remembered as an obstacle for
   ``bump_memory_s`` (what the robot hit may be in neither the map nor the scan).
 

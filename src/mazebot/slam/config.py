@@ -78,6 +78,12 @@ class SlamConfig(BaseModel):
         description="weight of the odometry prior in the matcher's objective (score − "
         "w² · Mahalanobis² / 2 to the odometry prediction; 0 = pure scan matching), √score",
     )
+    max_correction_sigma: float = Field(
+        4.0,
+        gt=0,
+        description="the matcher never moves a particle further than this many motion-model σ "
+        "from its odometry prediction (per axis: x, y, yaw); guards against jumps, 1",
+    )
     yaw_starts: int = Field(
         0, ge=0, le=20, description="headings tried each side of the start before climbing"
     )

@@ -150,7 +150,8 @@ class ParticleFilter:
                 self.pool.tables, self.pool.cells, self.pool.res, self.pool.origin_m,
                 self.pool.tile, prior if cfg.match_from == "odometry" else predicted, prior, self.mount, beams.match_x, beams.match_y,
                 beams.free_x, beams.free_y, self._prm, steps, sigma, normals,
-                cfg.odometry_weight / sigma,
+                cfg.odometry_weight / sigma, np.maximum(cfg.max_correction_sigma * sigma,
+                np.abs(predicted - prior) + 1e-9),
             )  # fmt: skip
         else:  # nothing to match against: odometry only, weights unchanged
             poses, dlogw = predicted, np.zeros(n)

@@ -135,8 +135,10 @@ def _climb(
     levels,
     prior,
     isig,
+    bound,
 ):  # pragma: no cover
-    """Hill-climb score − ½ Σ ((pose − prior) · isig)² (isig = 0: no odometry prior)."""
+    """Hill-climb score − ½ Σ ((pose − prior) · isig)² (isig = 0: no odometry prior), never
+    leaving the box |pose − prior| ≤ bound (per axis; inf: no box)."""
     x, y, a = pose[0], pose[1], pose[2]
     best, _l, _n = evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm)
     best -= _penalty(x, y, a, prior, isig)
@@ -147,6 +149,8 @@ def _climb(
         if k == 0:
             continue
         ca = a0 + k * prm[5]
+        if abs(ca - prior[2]) > bound[2]:
+            continue
         sc, _l, _n = evaluate(table, cells, res, origin, tile, x, y, ca, mount, bx, by, fx, fy, prm)
         sc -= _penalty(x, y, ca, prior, isig)
         if sc > best:
@@ -172,6 +176,12 @@ def _climb(
                 ca += asz
             else:
                 ca -= asz
+            if (
+                abs(cx - prior[0]) > bound[0]
+                or abs(cy - prior[1]) > bound[1]
+                or abs(ca - prior[2]) > bound[2]
+            ):
+                continue
             sc, _l, _n = evaluate(
                 table, cells, res, origin, tile, cx, cy, ca, mount, bx, by, fx, fy, prm
             )
@@ -208,13 +218,14 @@ def match_all(
     sigma,
     normals,
     isig,
+    bound,
 ):  # pragma: no cover - numba
     """Match every particle; returns (poses (N,3), log-weight increments (N,), scores (N,)).
 
     steps = lstep_m, astep_rad, levels, min_score, lattice_m, lattice_rad, gain, use_lattice;
     prior (N,3) is each particle's odometry prediction and sigma (N,3) its motion-model σ
     (x, y, yaw), the Gaussian prior of the lattice; isig (N,3) = odometry_weight / σ weighs the
-    same prior inside the climb (0: none); normals (N,3) are standard normal draws for the proposal.
+    same prior inside the climb (0: none) and bound (N,3) boxes it in (max_correction_sigma × σ); normals (N,3) are standard normal draws for the proposal.
     """
     n = predicted.shape[0]
     out = np.empty((n, 3))
@@ -242,6 +253,7 @@ def match_all(
             levels,
             prior[p],
             isig[p],
+            bound[p],
         )
         scores[p] = sc
         if sc < min_score:  # matching failed: keep the odometry sample
@@ -329,7 +341,7 @@ def refine(
     match was good enough (score ≥ min_score) to replace it."""
     x, y, a, sc = _climb(
         table, cells, res, origin, tile, pose, mount, bx, by, fx, fy, prm, lstep, astep, levels,
-        pose, np.zeros(3),
+        pose, np.zeros(3), np.full(3, np.inf),
     )  # fmt: skip
     out = np.empty(3)
     ok = sc >= min_score
