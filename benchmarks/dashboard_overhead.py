@@ -123,29 +123,38 @@ def run_variant(spec: RunSpec, variant: str) -> dict[str, Any]:
 class Paired:
     """Paired measurement in one run: the live sink is switched on and off every `window`
     ticks, and each tick's wall and CPU time (from one frame to the next: simulation, mapper,
-    strategy, governor and every sink) is booked to the state it ran in. Machine load then
-    hits both states alike, so the difference is the streaming's cost."""
+    strategy, governor and every sink, this one included) is added to its window. Each "on"
+    window is compared with the "off" window just before it, so load swings hit both alike."""
 
     def __init__(self, live: FrameSink, window: int) -> None:
         self.live, self.window = live, window
         self.tick = 0
         self.last: tuple[float, float] | None = None
-        self.wall: dict[bool, list[float]] = {True: [], False: []}
-        self.cpu: dict[bool, list[float]] = {True: [], False: []}
-        self.on = False
+        self.windows: list[list[float]] = []  # [on, wall_s, cpu_s, ticks]
 
     def on_frame(self, frame: Frame) -> None:
         now = (time.perf_counter(), time.thread_time())
-        if self.last is not None:  # the tick that just ended ran in state self.on
-            self.wall[self.on].append(now[0] - self.last[0])
-            self.cpu[self.on].append(now[1] - self.last[1])
-        self.on = (self.tick // self.window) % 2 == 1
-        if self.on:
+        if self.last is not None:  # book the tick that just ended to its window
+            w = self.windows[-1]
+            w[1] += now[0] - self.last[0]
+            w[2] += now[1] - self.last[1]
+            w[3] += 1
+        self.last = now
+        if self.tick % self.window == 0:
+            self.windows.append([float((self.tick // self.window) % 2 == 1), 0.0, 0.0, 0.0])
+        if self.windows[-1][0]:
             self.live.on_frame(frame)
         self.tick += 1
-        self.last = (time.perf_counter(), time.thread_time())
-        # the time spent above is booked to the next tick's state: close enough, as both
-        # states share it
+
+    def ratios(self) -> tuple[list[float], list[float]]:
+        """(wall, cpu) ratios of mean tick time, each "on" window over the "off" before it."""
+        wall, cpu = [], []
+        for off, on in zip(self.windows, self.windows[1:], strict=False):
+            if off[0] or not on[0] or min(off[3], on[3]) < self.window // 2:
+                continue
+            wall.append((on[1] / on[3]) / (off[1] / off[3]))
+            cpu.append((on[2] / on[3]) / (off[2] / off[3]))
+        return wall, cpu
 
     def close(self) -> None:
         self.live.close()
@@ -222,23 +231,21 @@ def main() -> None:
     )
     print("budget: live vs recorder ≤ +10 % wall")
     if args.paired:
-        walls_on: list[float] = []
-        walls_off: list[float] = []
-        cpus_on: list[float] = []
-        cpus_off: list[float] = []
+        wall_r: list[float] = []
+        cpu_r: list[float] = []
         for _ in range(args.paired):
-            p = run_paired(spec, args.window)
-            walls_on += p.wall[True]
-            walls_off += p.wall[False]
-            cpus_on += p.cpu[True]
-            cpus_off += p.cpu[False]
-        w_on, w_off = statistics.fmean(walls_on), statistics.fmean(walls_off)
-        c_on, c_off = statistics.fmean(cpus_on), statistics.fmean(cpus_off)
+            w, c = run_paired(spec, args.window).ratios()
+            wall_r += w
+            cpu_r += c
+        qw = statistics.quantiles(wall_r, n=4)
+        qc = statistics.quantiles(cpu_r, n=4)
         print(
-            f"paired ({args.paired} runs, live switched every {args.window} ticks, "
-            f"{len(walls_on)} ticks on / {len(walls_off)} off): mean tick "
-            f"{1e6 * w_off:.0f} → {1e6 * w_on:.0f} µs wall ({100 * (w_on / w_off - 1):+.1f} %), "
-            f"{1e6 * c_off:.0f} → {1e6 * c_on:.0f} µs cpu ({100 * (c_on / c_off - 1):+.1f} %)"
+            f"paired ({args.paired} runs, live on/off every {args.window} ticks, "
+            f"{len(wall_r)} window pairs): tick time with live / without, median "
+            f"{100 * (statistics.median(wall_r) - 1):+.1f} % wall "
+            f"(quartiles {100 * (qw[0] - 1):+.1f} / {100 * (qw[2] - 1):+.1f} %), "
+            f"{100 * (statistics.median(cpu_r) - 1):+.1f} % cpu "
+            f"(quartiles {100 * (qc[0] - 1):+.1f} / {100 * (qc[2] - 1):+.1f} %)"
         )
 
 

@@ -23,34 +23,12 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
 
 from mazebot.explore.base import Observation, StrategyOutput, register_strategy
+from mazebot.explore.config import FrontierConfig
 from mazebot.explore.frontier_search import Frontier, SearchResult, search
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Twist, wrap_angle
-
-
-class FrontierConfig(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-    speed_mps: float = Field(0.25, gt=0, description="cruise speed asked for (governor caps), m/s")
-    turn_radps: float = Field(1.0, gt=0, description="turn-in-place rate, rad/s")
-    look_radps: float = Field(0.8, gt=0, description="rotation rate of a 360° look, rad/s")
-    inflation_m: float = Field(0.19, gt=0, description="lethal distance centre→obstacle, m")
-    comfort_m: float = Field(0.45, gt=0, description="paths prefer this clearance, m")
-    wall_penalty: float = Field(8.0, ge=0, description="extra cost per metre near walls")
-    unknown_ok_m: float = Field(0.55, ge=0, description="unknown space passable this near, m")
-    min_frontier_cells: int = Field(3, ge=1, description="smaller frontiers are ignored")
-    size_gain: float = Field(0.3, ge=0, description="cost bonus per metre of frontier")
-    turn_cost_m: float = Field(0.3, ge=0, description="cost per radian of heading change, m")
-    replan_s: float = Field(1.0, gt=0, description="re-plan period, s")
-    lookahead_m: float = Field(0.25, gt=0, description="pure-pursuit lookahead, m")
-    goal_tolerance_m: float = Field(0.2, gt=0, description="goal reached within, m")
-    progress_timeout_s: float = Field(12.0, gt=0, description="no progress → blacklist, s")
-    blacklist_radius_m: float = Field(0.4, gt=0, description="blacklisted area radius, m")
-    blacklist_s: float = Field(90.0, gt=0, description="how long a goal stays blacklisted, s")
-    backup_s: float = Field(1.0, gt=0, description="backing off after a bump, s")
 
 
 @dataclass(frozen=True, slots=True)
@@ -65,7 +43,7 @@ class FrontierExplorer:
     name: ClassVar[str] = "frontier"
 
     def reset(self, config: Any, rng: np.random.Generator) -> None:
-        self.cfg: FrontierConfig = getattr(config.strategies, "frontier", FrontierConfig())
+        self.cfg: FrontierConfig = config.strategies.frontier
         self.rng = rng
         self.mode = "look"
         self.look_left_rad = 2 * math.pi
