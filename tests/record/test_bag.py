@@ -60,7 +60,7 @@ def test_missing_file(tmp_path: Path) -> None:
         read_bag(tmp_path / "nope.bag")
 
 
-def test_scans_with_another_beam_count_are_dropped_with_a_warning(tmp_path: Path) -> None:
+def test_scans_with_another_beam_count_are_kept_with_a_warning(tmp_path: Path) -> None:
     ts = typestore()
     msgs = [
         ("/odom", "nav_msgs/msg/Odometry", 0.05 * i, odom_msg(ts, 0.05 * i, 0, 0, 0))
@@ -77,7 +77,8 @@ def test_scans_with_another_beam_count_are_dropped_with_a_warning(tmp_path: Path
     ]
     msgs.sort(key=lambda m: m[2])
     log = read_bag(write_bag(tmp_path / "b.bag", msgs))
-    assert len(log.scans) == 7 and any("beam count" in w for w in log.warnings)
+    assert len(log.scans) == 8 and any("beam count" in w for w in log.warnings)
+    assert len(log.scans[4].ranges) == 90
 
 
 def test_a_bag_without_odometry_messages(tmp_path: Path) -> None:

@@ -57,3 +57,12 @@ def test_refinement_does_not_hurt(synthetic_log) -> None:
         )
         errs[mode] = np.hypot(*(res.poses[:, :2] - t).T).mean()
     assert errs["skipped"] <= errs["none"] * 1.1
+
+
+def test_a_scan_with_another_beam_count_is_used(synthetic_log) -> None:
+    log, _ = synthetic_log
+    scans = list(log.scans)
+    s = scans[30]
+    scans[30] = replace(s, ranges=s.ranges[::2].copy(), angle_increment=2 * s.angle_increment)
+    res = run_log(replace(log, scans=tuple(scans)), CFG, np.random.default_rng(0), Pose2D())
+    assert np.isfinite(res.poses).all() and len(res.poses) == len(scans)

@@ -104,6 +104,7 @@ class FrontierConfig(BaseModel):
     blacklist_radius_m: float = Field(0.4, gt=0, description="blacklisted area radius, m")
     blacklist_s: float = Field(90.0, gt=0, description="how long a goal stays blacklisted, s")
     backup_s: float = Field(1.0, gt=0, description="backing off after a bump, s")
+    retries: int = Field(3, ge=0, description="times all failed frontiers are tried again")
 
 
 class StrategiesConfig(BaseModel):

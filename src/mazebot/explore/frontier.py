@@ -12,7 +12,7 @@ this strategy plans on the map the mapper builds. It
 - on arrival turns to look at the unknown the frontier borders;
 - after a bump backs off, blacklists the goal and re-plans; a goal with no progress for
   `progress_timeout_s` is blacklisted too;
-- when every frontier has failed, forgets the failures once and tries them all again;
+- when every frontier left has failed, forgets the failures and tries again (`retries` times);
 - reports "done" when a full look around finds no frontier left to try.
 """
 
@@ -58,7 +58,7 @@ class FrontierExplorer:
         self.progress_t_s = 0.0
         self.final_look_done = False
         self.bumps: list[tuple[float, float]] = []  # contact points remembered as obstacles
-        self.second_chance_used = False
+        self.retries_left = self.cfg.retries
 
     # -- the state machine ---------------------------------------------------------------
     def step(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> StrategyOutput:
@@ -133,9 +133,9 @@ class FrontierExplorer:
             if score < best_score:
                 best, best_score = f, score
         if best is None:
-            if res.frontiers and not self.second_chance_used:
-                # every frontier failed once: forget the failures and try each again
-                self.second_chance_used = True
+            if res.frontiers and self.retries_left > 0:
+                # every frontier left has failed: forget the failures and try them again
+                self.retries_left -= 1
                 self.blacklist = []
                 self.next_plan_s = t_s
                 return

@@ -231,13 +231,13 @@ class LiveServer:
     async def _handle_ws(self, ws: WebSocket) -> None:
         await ws.accept()
         client = _Client()
-        hello = {"type": "hello", "mode": "live", "ended": self._ended}
-        await ws.send_text(dumps(hello))
         client.frame_seq = max(0, self._frame_seq - 1)  # so the latest frame goes out first
-        self._clients.add(client)
         client.wake.set()
-        sender = asyncio.create_task(self._sender(ws, client))
+        self._clients.add(client)  # counted from the handshake on
+        sender: asyncio.Task[None] | None = None
         try:
+            await ws.send_text(dumps({"type": "hello", "mode": "live", "ended": self._ended}))
+            sender = asyncio.create_task(self._sender(ws, client))
             while True:
                 receive = asyncio.ensure_future(ws.receive())
                 done, _ = await asyncio.wait({receive, sender}, return_when="FIRST_COMPLETED")
@@ -251,9 +251,10 @@ class LiveServer:
             pass
         finally:
             self._clients.discard(client)
-            sender.cancel()
-            with contextlib.suppress(asyncio.CancelledError, Exception):
-                await sender
+            if sender is not None:
+                sender.cancel()
+                with contextlib.suppress(asyncio.CancelledError, Exception):
+                    await sender
 
 
 def start_live(host: str = "127.0.0.1", port: int = 8765, *, keep_open: bool = False) -> LiveServer:

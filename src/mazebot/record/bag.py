@@ -4,7 +4,8 @@ Uses the rosbags library for the bag container and decodes sensor_msgs/LaserScan
 nav_msgs/Odometry from their ROS 1 wire format directly (fast: no per-field Python objects).
 Every problem a user can cause (missing file, truncated or corrupt bag, missing topic, a topic
 of the wrong type) raises `BagError` with one line naming the file, the topic and the fix.
-Scans with a beam count different from the first scan's are dropped with a warning.
+Scans whose beam count differs from the first scan's are kept (each scan carries its own
+geometry) and reported in one warning.
 """
 
 from __future__ import annotations
@@ -165,15 +166,15 @@ def make_log(
         raise BagError(f"{source}: no odometry messages; the filter needs odometry")
     scans.sort(key=lambda s: s.stamp_s)
     n_beams = len(scans[0].ranges)
-    kept = [s for s in scans if len(s.ranges) == n_beams]
-    if len(kept) != len(scans):
+    odd = sum(1 for s in scans if len(s.ranges) != n_beams)
+    if odd:
         warnings.append(
-            f"{source}: dropped {len(scans) - len(kept)} scan(s) whose beam count differs "
-            f"from the first scan's {n_beams}"
+            f"{source}: {odd} scan(s) have a beam count other than the first scan's {n_beams}; "
+            "each is used with its own geometry"
         )
     arr = np.array(sorted(odom), dtype=np.float64)
     _, unique = np.unique(arr[:, 0], return_index=True)
     arr = arr[unique]
     return RecordedLog(
-        source, tuple(kept), arr[:, 0].copy(), arr[:, 1:].copy(), mount, tuple(warnings)
+        source, tuple(scans), arr[:, 0].copy(), arr[:, 1:].copy(), mount, tuple(warnings)
     )

@@ -1,13 +1,16 @@
 """A Rao-Blackwellized particle filter for 2D laser SLAM (GMapping class).
 
-`ParticleFilter.step(odom_pose, scan)` folds one scan in. The first scan builds the initial map
-(shared by all particles) at `initial_pose` (default the map-frame origin: the map frame is then
-the base pose at the first scan). Later scans are processed only after `linear_update_m` of travel or `angular_update_rad`
-of rotation since the last processed one (others return False and change nothing). A processed
-scan: sample each particle's odometry motion (gmapping's srr, srt, str, stt), match the scan
-against the particle's own map (`matcher.match_all`), update the weights with the scan
-likelihood, resample (low variance) when N_eff < threshold × N, and fold the scan into every
-particle's map. Randomness comes only from the Generator passed in.
+`ParticleFilter.step(odom_pose, scan)` folds one scan in. The first scan that sees anything
+builds the initial map (shared by all particles) at `initial_pose` (default the map-frame
+origin: the map frame is then the base pose at the first scan). Later scans are processed only
+after `linear_update_m` of travel or `angular_update_rad` of rotation since the last processed
+one (others return False and change nothing). A processed scan: sample each particle's
+odometry motion (gmapping's srr, srt, str, stt), match the scan against the particle's own map
+(`matcher.match_all`: hill climbing, optionally with an odometry prior, never further than
+`max_correction_sigma` σ from the odometry prediction; then the matched pose or a draw from the
+improved proposal), update the weights with the scan likelihood, resample (low variance) when
+N_eff < threshold × N, and fold the scan into every particle's map. Randomness comes only from
+the Generator passed in.
 
 The filter keeps every particle's ancestry, so `trajectory()` is the best particle's whole path
 (one pose per processed scan), consistent with its map (`grid()`).
@@ -26,6 +29,8 @@ from mazebot.slam.config import SlamConfig
 from mazebot.slam.matcher import match_all
 from mazebot.slam.raycast import integrate
 from mazebot.slam.tilemap import TilePool, render
+
+INTEGRATE_CHUNK = 8  # particles per map-update batch
 
 
 def _compose(p: np.ndarray, d: np.ndarray) -> np.ndarray:
@@ -106,7 +111,7 @@ class ParticleFilter:
         if self.last_odom is None:
             if beams.n_hits == 0:
                 return False  # wait for a scan that sees something to start the map
-            self._integrate(beams, self.poses[:1], first=True)
+            self._integrate(beams, self.poses[:1])
             self.pool.share_from(0)
         else:
             d = odom_pose.relative_to(self.last_odom)
@@ -178,7 +183,7 @@ class ParticleFilter:
         idx = np.searchsorted(np.cumsum(w), u)
         return np.minimum(idx, self.n - 1).astype(np.int64)
 
-    def _integrate(self, beams: Beams, poses: np.ndarray, first: bool = False) -> None:
+    def _integrate(self, beams: Beams, poses: np.ndarray) -> None:
         if len(beams.map_x) == 0:
             return
         c, s = np.cos(poses[:, 2:3]), np.sin(poses[:, 2:3])
@@ -189,12 +194,16 @@ class ParticleFilter:
         ey = ly + np.sin(la) * beams.map_x[None, :] + np.cos(la) * beams.map_y[None, :]
         xs = np.concatenate([ex, lx], axis=1)
         ys = np.concatenate([ey, ly], axis=1)
-        self.pool.reserve(self.pool.bound_tiles(xs, ys))
-        integrate(
-            self.pool.tables[:1] if first else self.pool.tables, self.pool.cells, self.pool.refc,
-            self.pool.free, self.pool.top, self.pool.res, self.pool.origin_m, self.pool.tile,
-            poses, self.mount, beams.map_x, beams.map_y, beams.map_hit,
-        )  # fmt: skip
+        p = self.pool
+        # a few particles at a time: the free tiles reserved ahead stay a small multiple of one
+        # scan's footprint, however many particles there are
+        for a in range(0, len(poses), INTEGRATE_CHUNK):
+            b = a + INTEGRATE_CHUNK
+            p.reserve(p.bound_tiles(xs[a:b], ys[a:b], np.arange(a, min(b, len(poses)))))
+            integrate(
+                p.tables[a:b], p.cells, p.refc, p.free, p.top, p.res, p.origin_m, p.tile,
+                poses[a:b], self.mount, beams.map_x, beams.map_y, beams.map_hit,
+            )  # fmt: skip
         self.map_version += 1
 
     def trajectory(self) -> np.ndarray:
