@@ -184,7 +184,7 @@ def register(app: typer.Typer) -> None:
         pace = 1.0 if realtime else 0.0
         if live:
             pace = parse_speed(speed)
-        sinks.extend(make_sinks(out_dir, live, host, port))
+        sinks.extend(make_sinks(spec, out_dir, live, host, port))
         console.print(f"seed {spec.seed}, world {spec.world.name}, output {out_dir}")
         execute(spec, out_dir, sinks, realtime=pace > 0, speed=pace or 1.0, quiet=quiet)
 
@@ -201,19 +201,17 @@ def parse_speed(text: str) -> float:
     return v
 
 
-def make_sinks(out_dir: Path, live: bool, host: str, port: int) -> list[Any]:
-    """The telemetry recorder (always) and the live dashboard (with --live)."""
-    sinks: list[Any] = []
-    try:
-        from mazebot.record.telemetry import TelemetryRecorder
-    except ImportError:
-        TelemetryRecorder = None
-    if TelemetryRecorder is not None:
-        sinks.append(TelemetryRecorder(out_dir))
-    if live:
-        from mazebot.monitor import start_live
+def make_sinks(spec: RunSpec, out_dir: Path, live: bool, host: str, port: int) -> list[Any]:
+    """The telemetry recorder (always: `mazebot monitor` replays it) and, with --live, the
+    dashboard server. The server starts first so a busy port fails before any file is written."""
+    from mazebot.monitor import start_live
+    from mazebot.record.telemetry import TelemetryRecorder
 
+    sinks: list[Any] = []
+    if live:
         server = start_live(host, port)
-        console.print(f"dashboard: http://{host}:{port}")
+        console.print(f"dashboard: {server.url}")
         sinks.append(server)
+    meta = {"seed": spec.seed, "world": spec.world.name, "mapper": spec.mapper}
+    sinks.insert(0, TelemetryRecorder(out_dir, meta=meta))
     return sinks

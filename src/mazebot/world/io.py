@@ -15,13 +15,13 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import yaml
 
+from mazebot.atomic import atomic_write_bytes
 from mazebot.errors import WorldError, did_you_mean
 from mazebot.msgs import Pose2D, wrap_angle
 from mazebot.world.footprint import arena_overflow_m, inside_arena, start_fits
@@ -269,22 +269,6 @@ def world_to_text(world: World) -> str:
             f"start: {{x: {_fmt(s.x_m)}, y: {_fmt(s.y_m)}, yaw_deg: {_fmt(yaw_to_deg(s.yaw_rad))}}}"
         )
     return "\n".join(lines) + "\n"
-
-
-def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write `data` to `path` via a temporary file in the same directory and `os.replace`."""
-    target = Path(path)
-    directory = target.parent if str(target.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def save_world(world: World, path: str | os.PathLike[str]) -> None:

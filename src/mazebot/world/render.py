@@ -20,8 +20,8 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, FancyArrow, Polygon, Rectangle
 
+from mazebot.atomic import atomic_write_bytes
 from mazebot.errors import WorldError
-from mazebot.world.io import atomic_write_bytes
 from mazebot.world.model import ROBOT_RADIUS_M, Box, World
 
 OBSTACLE_COLOUR = "#5b6470"
