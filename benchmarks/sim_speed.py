@@ -19,8 +19,8 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from mazebot.runner import RunSpec, run_episode  # noqa: E402
-from mazebot.world.random_maze import random_world  # noqa: E402
+from mazebot.runner import RunSpec, run_episode
+from mazebot.world.random_maze import random_world
 
 
 def seeds_arg(text: str) -> list[int]:

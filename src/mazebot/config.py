@@ -101,8 +101,7 @@ def _format_validation(source: str, err: ValidationError, model: type[BaseModel]
         names = list(getattr(parent, "model_fields", {}))
         key = str(e["loc"][-1])
         return (
-            f"{source}: unknown key '{loc}'{did_you_mean(key, names)}; "
-            f"allowed: {', '.join(names)}"
+            f"{source}: unknown key '{loc}'{did_you_mean(key, names)}; allowed: {', '.join(names)}"
         )
     return f"{source}: {loc}: {e['msg']}"
 
