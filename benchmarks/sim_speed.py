@@ -15,6 +15,8 @@ import platform
 import statistics
 import time
 
+from bench_common import parse_seeds
+
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -23,16 +25,9 @@ from mazebot.runner import RunSpec, run_episode
 from mazebot.world.random_maze import random_world
 
 
-def seeds_arg(text: str) -> list[int]:
-    if "-" in text:
-        a, b = text.split("-")
-        return list(range(int(a), int(b) + 1))
-    return [int(s) for s in text.split(",")]
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=seeds_arg, default=seeds_arg("1-5"))
+    ap.add_argument("--seeds", type=parse_seeds, default=parse_seeds("1-5"))
     ap.add_argument("--strategy", default="wander")
     ap.add_argument("--mapper", default="odom")
     ap.add_argument("--time", type=float, default=480.0)

@@ -22,19 +22,10 @@ from multiprocessing import Pool
 from pathlib import Path
 from typing import Any
 
+from bench_common import parse_seeds
+
 ROOT = Path(__file__).resolve().parents[1]
 GAZEBO = Path(os.environ.get("MAZEBOT_GAZEBO_DIR", ROOT.parent / "shared" / "worlds" / "gazebo"))
-
-
-def parse_seeds(text: str) -> list[int]:
-    out: list[int] = []
-    for part in text.split(","):
-        if "-" in part:
-            a, b = part.split("-")
-            out.extend(range(int(a), int(b) + 1))
-        elif part:
-            out.append(int(part))
-    return out
 
 
 def run_one(job: tuple[str, int, str, str, float]) -> dict[str, Any]:

@@ -14,19 +14,13 @@ import platform
 import statistics
 import time
 
+from bench_common import parse_seeds
 from mazebot.world.random_maze import random_world
-
-
-def seeds_arg(text: str) -> list[int]:
-    if "-" in text:
-        a, b = text.split("-")
-        return list(range(int(a), int(b) + 1))
-    return [int(s) for s in text.split(",")]
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=seeds_arg, default=seeds_arg("0-199"))
+    ap.add_argument("--seeds", type=parse_seeds, default=parse_seeds("0-199"))
     args = ap.parse_args()
     random_world(10_000)  # warm-up
     times, boxes, cylinders = [], [], []
@@ -36,7 +30,7 @@ def main() -> None:
         times.append(time.perf_counter() - t0)
         boxes.append(len(w.boxes))
         cylinders.append(len(w.cylinders))
-    q = statistics.quantiles(times, n=20)
+    q = statistics.quantiles(times, n=20, method="inclusive")
     print(
         f"python {platform.python_version()}, {len(times)} seeds {args.seeds[0]}..{args.seeds[-1]}"
     )

@@ -97,15 +97,12 @@ def map_clearance_m(
     ``reach_m`` of the centre; inf when there is none. Unknown cells under the footprint are
     ignored (the robot stands there); occupied ones are not."""
     res = grid.resolution_m
-    r0, c0 = grid.world_to_cell(np.array(pose.x_m - reach_m), np.array(pose.y_m - reach_m))
-    r1, c1 = grid.world_to_cell(np.array(pose.x_m + reach_m), np.array(pose.y_m + reach_m))
-    r0, c0 = max(int(r0), 0), max(int(c0), 0)
-    r1, c1 = min(int(r1), grid.height - 1), min(int(c1), grid.width - 1)
-    if r0 > r1 or c0 > c1:
+    cells = grid.window(pose.x_m, pose.y_m, reach_m)
+    if cells is None:
         return -math.inf if config.safety.unknown_is_obstacle else math.inf
-    win = grid.data[r0 : r1 + 1, c0 : c1 + 1]
-    ys = grid.origin_y_m + (np.arange(r0, r1 + 1) + 0.5) * res
-    xs = grid.origin_x_m + (np.arange(c0, c1 + 1) + 0.5) * res
+    win = grid.data[cells]
+    ys = grid.origin_y_m + (np.arange(cells[0].start, cells[0].stop) + 0.5) * res
+    xs = grid.origin_x_m + (np.arange(cells[1].start, cells[1].stop) + 0.5) * res
     dist = np.hypot(xs[None, :] - pose.x_m, ys[:, None] - pose.y_m)
     radius = config.robot.radius_m
     mask = win >= OCCUPIED // 2

@@ -47,13 +47,11 @@ ZERO = int(np.argmin(np.abs(CANDIDATES)))
 def obstacle_points(obs: Observation, grid: OccupancyGrid, reach_m: float) -> np.ndarray:
     """Occupied map cells within reach, in the robot frame (x ahead, y left), shape (n, 2)."""
     p = obs.pose
-    r0, c0 = grid.world_to_cell(np.array(p.x_m - reach_m), np.array(p.y_m - reach_m))
-    r1, c1 = grid.world_to_cell(np.array(p.x_m + reach_m), np.array(p.y_m + reach_m))
-    r0, c0 = max(int(r0), 0), max(int(c0), 0)
-    r1, c1 = min(int(r1), grid.height - 1), min(int(c1), grid.width - 1)
-    if r0 > r1 or c0 > c1:
+    win = grid.window(p.x_m, p.y_m, reach_m)
+    if win is None:
         return np.zeros((0, 2))
-    rows, cols = np.nonzero(grid.data[r0 : r1 + 1, c0 : c1 + 1] >= OCCUPIED // 2)
+    r0, c0 = win[0].start, win[1].start
+    rows, cols = np.nonzero(grid.data[win] >= OCCUPIED // 2)
     xs = grid.origin_x_m + (cols + c0 + 0.5) * grid.resolution_m - p.x_m
     ys = grid.origin_y_m + (rows + r0 + 0.5) * grid.resolution_m - p.y_m
     c, s = math.cos(p.yaw_rad), math.sin(p.yaw_rad)

@@ -45,6 +45,17 @@ class OccupancyGrid:
         ys = self.origin_y_m + (np.arange(self.height) + 0.5) * self.resolution_m
         return np.meshgrid(xs, ys)
 
+    def window(self, x_m: float, y_m: float, reach_m: float) -> tuple[slice, slice] | None:
+        """(rows, cols) slices of the cells in the square of half-side `reach_m` around a point,
+        clipped to the grid; None when the square lies wholly off the grid."""
+        r0, c0 = self.world_to_cell(np.array(x_m - reach_m), np.array(y_m - reach_m))
+        r1, c1 = self.world_to_cell(np.array(x_m + reach_m), np.array(y_m + reach_m))
+        r0, c0 = max(int(r0), 0), max(int(c0), 0)
+        r1, c1 = min(int(r1), self.height - 1), min(int(c1), self.width - 1)
+        if r0 > r1 or c0 > c1:
+            return None
+        return slice(r0, r1 + 1), slice(c0, c1 + 1)
+
     def value_at(self, x_m: float, y_m: float) -> int:
         """The cell value at a point; UNKNOWN outside the grid."""
         r, c = self.world_to_cell(np.array(x_m), np.array(y_m))

@@ -1,0 +1,15 @@
+"""Shared bits of the benchmark scripts (run them as `python benchmarks/NAME.py`)."""
+
+from __future__ import annotations
+
+
+def parse_seeds(text: str) -> list[int]:
+    """'1-20', '1,4,7' or a mix ('1-3,9') → the list of seeds."""
+    out: list[int] = []
+    for part in text.split(","):
+        if "-" in part:
+            a, b = part.split("-")
+            out.extend(range(int(a), int(b) + 1))
+        elif part:
+            out.append(int(part))
+    return out
