@@ -153,7 +153,10 @@ def execute(
             f"violations {m['violations']}, ATE {m['ate_m']:.3f} m, "
             f"{result.wall_time_s:.1f} s wall"
         )
-        console.print(f"wrote {out}/ (map.pgm, map.yaml, run.json, trajectory.csv, summary.png)")
+        console.print(
+            f"wrote {out}/ (map.pgm, map.yaml, world.yaml, run.json, trajectory.csv, "
+            "summary.png, telemetry.jsonl)"
+        )
     return out
 
 
