@@ -27,3 +27,18 @@ def test_slam_is_a_registered_mapper_that_tracks_the_robot() -> None:
     assert (g.data == 100).sum() > 100 and (g.data == 0).sum() > 1000
     near_left_wall = [g.value_at(-1.0 + dx, 2.0) for dx in np.arange(-0.1, 0.11, 0.025)]
     assert 100 in near_left_wall
+
+
+def test_live_rotation_noise_is_scaled_separately_from_the_offline_defaults() -> None:
+    from mazebot.slam.config import SlamConfig
+    from mazebot.slam.mapper import live_config
+
+    c = SlamConfig(
+        srt=0.05, stt=0.05, srr=0.05, live_noise_scale=0.3, live_rotation_noise_scale=0.6
+    )
+    live = live_config(c)
+    assert abs(live.srt - 0.03) < 1e-12 and abs(live.stt - 0.03) < 1e-12
+    assert abs(live.srr - 0.015) < 1e-12 and abs(live.str_ - 0.015) < 1e-12
+    # the offline defaults changed (srt, stt 0.1 → 0.05) but the live mapper's did not
+    d = live_config(SlamConfig())
+    assert abs(d.srt - 0.3 * 0.1) < 1e-12 and abs(d.stt - 0.3 * 0.1) < 1e-12

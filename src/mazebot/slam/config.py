@@ -46,15 +46,26 @@ class SlamConfig(BaseModel):
     live_noise_scale: float = Field(
         0.3,
         gt=0,
-        description="live mapper: factor on srr, srt, str, stt and the σ floors (the TurtleBot's "
+        description="live mapper: factor on srr, str and the σ floors (the TurtleBot's "
         "wheel + gyro odometry is far better than a Radish log's), 1",
     )
+    live_rotation_noise_scale: float = Field(
+        0.6,
+        gt=0,
+        description="live mapper: factor on srt and stt (0.6 × 0.05 = 0.03, the value the "
+        "simulator benchmark measured), 1",
+    )
     srr: float = Field(0.05, ge=0, description="translation σ per metre of translation, m/m")
-    srt: float = Field(0.1, ge=0, description="rotation σ per metre of translation, rad/m")
+    srt: float = Field(
+        0.05,
+        ge=0,
+        description="rotation σ per metre of translation (gmapping 0.2; lower keeps the heading "
+        "from drifting along featureless corridors), rad/m",
+    )
     str_: float = Field(
         0.05, ge=0, alias="str", description="translation σ per radian of rotation, m/rad"
     )
-    stt: float = Field(0.1, ge=0, description="rotation σ per radian of rotation, rad/rad")
+    stt: float = Field(0.05, ge=0, description="rotation σ per radian of rotation, rad/rad")
     min_sigma_m: float = Field(0.005, gt=0, description="floor of the translation σ, m")
     min_sigma_rad: float = Field(0.005, gt=0, description="floor of the rotation σ, rad")
     usable_range_m: float = Field(

@@ -23,6 +23,7 @@ from mazebot.slam.filter import ParticleFilter
 def live_config(c: SlamConfig) -> SlamConfig:
     """The filter settings of the live mapper: the `live_*` fields override their offline twins."""
     k = c.live_noise_scale
+    kr = c.live_rotation_noise_scale
     return c.model_copy(
         update={
             "linear_update_m": c.live_linear_update_m,
@@ -31,9 +32,9 @@ def live_config(c: SlamConfig) -> SlamConfig:
             "match_from": c.live_match_from,
             "odometry_weight": c.live_odometry_weight,
             "srr": k * c.srr,
-            "srt": k * c.srt,
+            "srt": kr * c.srt,
             "str_": k * c.str_,
-            "stt": k * c.stt,
+            "stt": kr * c.stt,
             "min_sigma_m": k * c.min_sigma_m,
             "min_sigma_rad": k * c.min_sigma_rad,
         }
