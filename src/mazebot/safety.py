@@ -40,6 +40,7 @@ from mazebot.config import MazebotConfig
 from mazebot.explore.base import Observation
 from mazebot.mapping.grid import OCCUPIED, UNKNOWN, OccupancyGrid
 from mazebot.msgs import Pose2D, Twist
+from mazebot.scan_memory import ScanMemory
 
 STATES = ("ok", "limited", "bumper", "stale_scan", "nan_scan", "odom_jump", "time_limit")
 
@@ -127,7 +128,7 @@ class Governor:
         self._last_scan_arrival_s: float | None = None
         self._nan_since_s: float | None = None
         self._last_cmd = Twist()
-        self._memory: list[tuple[float, np.ndarray]] = []
+        self._memory = ScanMemory(self.config.safety.memory_s)
 
     def _memory_clearance_m(self, obs: Observation, t_s: float) -> float:
         """Edge distance to the scan returns of the last ``memory_s`` seconds, kept in the
@@ -137,16 +138,9 @@ class Governor:
         if sc.memory_s <= 0:
             return math.inf
         if obs.scan is not None and obs.scan_is_new:
-            self._memory.append((t_s, scan_points_odom(obs, self.config, sc.memory_stride)))
-        self._memory = [m for m in self._memory if t_s - m[0] <= sc.memory_s]
-        if not self._memory:
-            return math.inf
-        pts = np.vstack([m[1] for m in self._memory])
-        if len(pts) == 0:
-            return math.inf
+            self._memory.add(t_s, scan_points_odom(obs, self.config, sc.memory_stride))
         p = obs.odom.pose
-        d = np.hypot(pts[:, 0] - p.x_m, pts[:, 1] - p.y_m)
-        return float(np.min(d)) - self.config.robot.radius_m
+        return self._memory.nearest_m(p.x_m, p.y_m, t_s) - self.config.robot.radius_m
 
     # -- helpers -------------------------------------------------------------------------
     def _braking_m(self, v0: float) -> float:
