@@ -92,7 +92,7 @@ def slam_cmd(
     log = read_log(file, scan_topic, odom_topic)
     console = Console(stderr=True)
     for w in log.warnings:
-        console.print(f"mazebot: warning: {w}", markup=False, highlight=False)
+        console.print(f"mazebot: warning: {w}", markup=False, highlight=False, soft_wrap=True)
     mount = log.laser_pose or Pose2D(cfg.laser.mount_x_m, 0.0, 0.0)
     progress = Progress(
         TextColumn("[bold]slam[/] {task.fields[name]}"),
@@ -117,7 +117,7 @@ def slam_cmd(
         result = run_log(log, slam_cfg, np.random.default_rng(seed), mount, progress=tick)
     wall_s = time.perf_counter() - t0
     for w in result.warnings[len(log.warnings) :]:
-        console.print(f"mazebot: warning: {w}", markup=False, highlight=False)
+        console.print(f"mazebot: warning: {w}", markup=False, highlight=False, soft_wrap=True)
     err = relation_error(rel, result.stamps_s, result.poses) if rel is not None else None
     try:
         out.mkdir(parents=True, exist_ok=True)
