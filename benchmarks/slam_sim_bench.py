@@ -21,18 +21,9 @@ from multiprocessing import Pool
 from pathlib import Path
 from typing import Any
 
+from bench_common import parse_seeds
+
 KEYS = ("wall_precision", "false_free", "ate_m", "coverage", "wall_recall")
-
-
-def parse_seeds(text: str) -> list[int]:
-    out: list[int] = []
-    for part in text.split(","):
-        if "-" in part:
-            a, b = part.split("-")
-            out.extend(range(int(a), int(b) + 1))
-        elif part:
-            out.append(int(part))
-    return out
 
 
 def run_one(job: tuple[int, str, str, float]) -> dict[str, Any]:
