@@ -20,6 +20,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from mazebot.atomic import atomic_write_text
+
 ROOT = Path(__file__).resolve().parents[1]
 DATA = Path(os.environ.get("MAZEBOT_SLAM_DATA", ROOT.parent / "shared" / "data" / "slam"))
 
@@ -70,9 +72,7 @@ def main() -> None:
             f"{r['wall_s']:.1f} | {r['peak_mb']:.0f} |"
         )
     if a.out is not None:
-        tmp_path = a.out.with_suffix(a.out.suffix + ".tmp")
-        tmp_path.write_text(json.dumps(rows, indent=2) + "\n")
-        os.replace(tmp_path, a.out)
+        atomic_write_text(a.out, json.dumps(rows, indent=2) + "\n")
 
 
 if __name__ == "__main__":

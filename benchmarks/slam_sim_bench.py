@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from bench_common import parse_seeds
+from mazebot.atomic import atomic_write_text
 
 KEYS = ("wall_precision", "false_free", "ate_m", "coverage", "wall_recall")
 
@@ -109,9 +110,7 @@ def main() -> None:
         ties[k] = sum(1 for d in diffs if d == 0)
     print(f"\nseeds where slam is better: {json.dumps(wins)}; ties: {json.dumps(ties)}")
     if a.out is not None:
-        tmp = a.out.with_suffix(a.out.suffix + ".tmp")
-        tmp.write_text(json.dumps(rows, indent=2) + "\n")
-        os.replace(tmp, a.out)
+        atomic_write_text(a.out, json.dumps(rows, indent=2) + "\n")
 
 
 if __name__ == "__main__":

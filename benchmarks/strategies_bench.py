@@ -16,13 +16,13 @@ import math
 import os
 import platform
 import statistics
-import tempfile
 import time
 from multiprocessing import Pool
 from pathlib import Path
 from typing import Any
 
 from bench_common import parse_seeds
+from mazebot.atomic import atomic_write_text
 
 ROOT = Path(__file__).resolve().parents[1]
 GAZEBO = Path(os.environ.get("MAZEBOT_GAZEBO_DIR", ROOT.parent / "shared" / "worlds" / "gazebo"))
@@ -115,10 +115,7 @@ def main() -> None:
     for r in bad:
         print(f"VIOLATION/PENETRATION: {r}")
     if a.out is not None:
-        fd, tmp = tempfile.mkstemp(dir=a.out.parent or ".", suffix=".tmp")
-        with os.fdopen(fd, "w") as f:
-            json.dump({"wall_s": wall, "runs": rows}, f, indent=1)
-        os.replace(tmp, a.out)
+        atomic_write_text(a.out, json.dumps({"wall_s": wall, "runs": rows}, indent=1))
 
 
 if __name__ == "__main__":

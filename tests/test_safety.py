@@ -12,6 +12,7 @@ from mazebot.explore.base import Observation
 from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from mazebot.msgs import LaserScan, Odometry, Pose2D, Twist
 from mazebot.safety import Governor, map_clearance_m
+from mazebot.sim.laser import scan_from_config
 
 CFG = MazebotConfig()
 FAST = Twist(0.2, 0.0)
@@ -21,15 +22,7 @@ def make_scan(t_s: float, range_m: float | None = 3.0, ranges: np.ndarray | None
     c = CFG.laser
     if ranges is None:
         ranges = np.full(c.beams, np.nan if range_m is None else range_m)
-    return LaserScan(
-        stamp_s=t_s,
-        angle_min=c.angle_min_rad,
-        angle_max=c.angle_min_rad + c.angle_increment_rad * (c.beams - 1),
-        angle_increment=c.angle_increment_rad,
-        range_min=c.range_min_m,
-        range_max=c.range_max_m,
-        ranges=ranges,
-    )
+    return scan_from_config(c, t_s, ranges)
 
 
 def free_grid(value: int = FREE, size_m: float = 6.0) -> OccupancyGrid:

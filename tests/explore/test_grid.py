@@ -19,6 +19,7 @@ from mazebot.explore.perception_grid import (
 )
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import LaserScan, Odometry, Pose2D
+from mazebot.sim.laser import scan_from_config
 
 CFG = MazebotConfig()
 GC = CFG.strategies.grid
@@ -28,15 +29,7 @@ MID = GC.grid_size // 2
 
 def scan(t_s: float, range_m: float | None = 3.0) -> LaserScan:
     c = CFG.laser
-    return LaserScan(
-        stamp_s=t_s,
-        angle_min=c.angle_min_rad,
-        angle_max=c.angle_min_rad + c.angle_increment_rad * (c.beams - 1),
-        angle_increment=c.angle_increment_rad,
-        range_min=c.range_min_m,
-        range_max=c.range_max_m,
-        ranges=np.full(c.beams, np.nan if range_m is None else range_m),
-    )
+    return scan_from_config(c, t_s, np.full(c.beams, np.nan if range_m is None else range_m))
 
 
 def obs(

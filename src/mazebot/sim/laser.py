@@ -16,12 +16,24 @@ from mazebot.msgs import LaserScan, Pose2D
 from mazebot.sim.geometry import WorldGeometry
 
 
+def scan_from_config(c: LaserConfig, stamp_s: float, ranges: np.ndarray) -> LaserScan:
+    """A LaserScan with the geometry of the configured laser and the given ranges."""
+    return LaserScan(
+        stamp_s=stamp_s,
+        angle_min=c.angle_min_rad,
+        angle_max=c.angle_min_rad + c.angle_increment_rad * (c.beams - 1),
+        angle_increment=c.angle_increment_rad,
+        range_min=c.range_min_m,
+        range_max=c.range_max_m,
+        ranges=ranges,
+    )
+
+
 class Laser:
     def __init__(self, config: LaserConfig, geometry: WorldGeometry) -> None:
         self.config = config
         self.geometry = geometry
         self._offsets = config.angle_min_rad + config.angle_increment_rad * np.arange(config.beams)
-        self._angle_max = float(self._offsets[-1])
 
     def origin(self, pose: Pose2D) -> tuple[float, float]:
         """The laser's position in the world for a base pose."""
@@ -36,12 +48,4 @@ class Laser:
             ranges = ranges + rng.normal(0.0, c.noise_sigma_m, ranges.shape)
         ranges[(ranges < c.range_min_m) | (ranges > c.range_max_m)] = np.nan
         ranges.setflags(write=False)
-        return LaserScan(
-            stamp_s=stamp_s,
-            angle_min=c.angle_min_rad,
-            angle_max=self._angle_max,
-            angle_increment=c.angle_increment_rad,
-            range_min=c.range_min_m,
-            range_max=c.range_max_m,
-            ranges=ranges,
-        )
+        return scan_from_config(c, stamp_s, ranges)
