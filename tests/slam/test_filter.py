@@ -98,3 +98,46 @@ def test_trajectory_is_the_best_particles_history(synthetic_log) -> None:
     assert traj.shape == (pf.steps + 1, 3)
     assert np.allclose(traj[-1], pf.poses[pf.best])
     assert np.allclose(traj[0], 0.0)
+
+
+def test_heading_scan_finds_a_heading_far_outside_the_climbers_reach() -> None:
+    from mazebot.slam.beams import prepare
+    from mazebot.slam.matcher import _heading_scan, evaluate
+
+    cfg = SlamConfig(particles=1, map_extent_m=40.0)
+    pf = ParticleFilter(cfg, np.random.default_rng(0), Pose2D())
+    true = Pose2D(1.0, 1.0, 0.0)
+    assert pf.step(Pose2D(), scan_at(true, 0.0))
+    b = prepare(scan_at(true, 1.0), cfg)
+    p = pf.pool
+    args = (p.tables[0], p.cells, p.res, p.origin_m, p.tile)
+    beams = (pf.mount, b.match_x, b.match_y, b.free_x, b.free_y, pf._prm)
+    prior = np.array([0.0, 0.0, math.radians(-12.0)])  # odometry 12° off
+    bound = np.array([0.1, 0.1, math.radians(20.0)])
+    a = _heading_scan(*args, prior, *beams, 0.01, np.zeros(3), bound)
+    assert abs(math.degrees(a)) < 0.6
+    # ... where the score at the odometry heading is poor: the case the rescue is for
+    poor, _l, _n = evaluate(*args, *prior, *beams)
+    good, _l, _n = evaluate(*args, 0.0, 0.0, 0.0, *beams)
+    assert poor < 0.5 * len(b.match_x) < good
+
+
+def test_point_to_line_scores_beams_between_mapped_points_as_on_the_wall() -> None:
+    from mazebot.slam.beams import prepare
+    from mazebot.slam.matcher import evaluate
+
+    cfg = SlamConfig(particles=1, map_extent_m=40.0)
+    pf = ParticleFilter(cfg, np.random.default_rng(0), Pose2D())
+    assert pf.step(Pose2D(), scan_at(Pose2D(1.0, 1.0, 0.0), 0.0))
+    # a scan from 2 cm further on: its endpoints fall between the mapped mean hit points
+    b = prepare(scan_at(Pose2D(1.02, 1.0, 0.0), 1.0), cfg)
+    p = pf.pool
+    scores = []
+    for line in (0.0, 1.0):
+        prm = pf._prm.copy()
+        prm[6] = line
+        s, _l, n = evaluate(p.tables[0], p.cells, p.res, p.origin_m, p.tile, 0.02, 0.0, 0.0,
+                            pf.mount, b.match_x, b.match_y, b.free_x, b.free_y, prm)  # fmt: skip
+        scores.append(s / n)
+    point, line = scores
+    assert line > point and line > 0.9

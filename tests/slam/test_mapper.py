@@ -11,9 +11,9 @@ from mazebot.msgs import Odometry, Pose2D
 def test_slam_is_a_registered_mapper_that_tracks_the_robot() -> None:
     assert "slam" in mapper_names()
     cfg = MazebotConfig()
-    cfg = cfg.model_copy(update={"slam": cfg.slam.model_copy(update={"particles": 5})})
+    cfg = cfg.model_copy(update={"slam": cfg.slam.model_copy(update={"live_particles": 5})})
     m = make_mapper("slam", cfg, np.random.default_rng(0))
-    assert m.name == "slam" and not m.needs_truth
+    assert m.name == "slam" and not m.needs_truth and m.slam_config.particles == 5
     assert m.grid().data.shape == (1, 1) and m.map_version == 0
     log, truth = make_log(n=120)
     # the mapper sees odometry every tick and a scan every other tick
@@ -42,3 +42,13 @@ def test_live_rotation_noise_is_scaled_separately_from_the_offline_defaults() ->
     # the offline defaults changed (srt, stt 0.1 → 0.05) but the live mapper's did not
     d = live_config(SlamConfig())
     assert abs(d.srt - 0.3 * 0.1) < 1e-12 and abs(d.stt - 0.3 * 0.1) < 1e-12
+
+
+def test_live_mapper_takes_its_own_particles_and_threads() -> None:
+    from mazebot.slam.config import SlamConfig
+    from mazebot.slam.mapper import live_config
+
+    c = SlamConfig(particles=60, threads=0, live_particles=30, live_threads=1)
+    live = live_config(c)
+    assert (live.particles, live.threads) == (30, 1)
+    assert (c.particles, c.threads) == (60, 0)

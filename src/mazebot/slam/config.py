@@ -14,7 +14,26 @@ from pydantic import BaseModel, ConfigDict, Field
 class SlamConfig(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
-    particles: int = Field(30, ge=1, le=1000, description="number of particles")
+    particles: int = Field(
+        60, ge=1, le=1000, description="number of particles (offline: `mazebot slam`)"
+    )
+    threads: int = Field(
+        0,
+        ge=0,
+        le=256,
+        description="offline: threads of the matching and map-update kernels (particles run "
+        "in parallel; 0 = one per core)",
+    )
+    live_threads: int = Field(
+        1,
+        ge=0,
+        le=256,
+        description="live mapper: threads of those kernels (1 leaves the other cores to the "
+        "simulator or the robot's nodes and keeps update latency steady; 0 = one per core)",
+    )
+    live_particles: int = Field(
+        30, ge=1, le=1000, description="live mapper (simulator, robot): number of particles"
+    )
     resolution_m: float = Field(0.05, gt=0, description="map cell size, m")
     tile_cells: Literal[8, 16, 32, 64, 128] = Field(
         32, description="side of a copy-on-write map tile (a power of two), cells"
@@ -99,6 +118,23 @@ class SlamConfig(BaseModel):
         0, ge=0, le=20, description="headings tried each side of the start before climbing"
     )
     yaw_start_step_rad: float = Field(0.01, gt=0, description="spacing of those headings, rad")
+    rescue_score_frac: float = Field(
+        0.5,
+        ge=0,
+        le=1,
+        description="a match scoring below this × beams (after a fast turn or a gap in the "
+        "scans) is retried from the best heading of a scan over the whole correction box; "
+        "0 = never, 1",
+    )
+    rescue_yaw_step_rad: float = Field(
+        0.01, gt=0, description="spacing of the headings of that scan, rad"
+    )
+    point_to_line: bool = Field(
+        True,
+        description="measure a beam's miss as its distance to the wall line through the two "
+        "nearest mean hit points (as point-to-plane ICP: a beam may slide along a wall), not "
+        "to the nearest point",
+    )
     match_levels: int = Field(5, ge=1, le=12, description="step halvings of the matcher")
     sigma_score_m: float = Field(0.05, gt=0, description="σ of the matcher's score kernel, m")
     sigma_lik_m: float = Field(0.075, gt=0, description="σ of the beam likelihood, m")
@@ -130,6 +166,12 @@ class SlamConfig(BaseModel):
         "skipped",
         description="offline: after the run, match the scans the filter skipped (or all) "
         "against the best particle's final map, starting from the odometry-composed pose",
+    )
+    refine_odometry_weight: float = Field(
+        1.0,
+        ge=0,
+        description="weight of the odometry prior in that refinement (as `odometry_weight`, "
+        "σ from the motion model over the odometry since the last processed scan), √score",
     )
     resample_threshold: float = Field(
         0.5, gt=0, le=1, description="resample when N_eff < this × particles"

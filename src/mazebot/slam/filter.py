@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 
+import numba as nb
 import numpy as np
 
 from mazebot.mapping.grid import OccupancyGrid
@@ -67,6 +68,8 @@ class ParticleFilter:
         self.hist_poses: list[np.ndarray] = []
         self.hist_parent: list[np.ndarray] = []
         self.resamples = 0
+        cores = nb.config.NUMBA_NUM_THREADS
+        self._threads = min(cfg.threads, cores) if cfg.threads > 0 else cores
         self.map_version = 0
         self._grid: OccupancyGrid | None = None
         self._grid_version = -1
@@ -78,6 +81,7 @@ class ParticleFilter:
                 cfg.null_lik,
                 cfg.yaw_starts,
                 cfg.yaw_start_step_rad,
+                1.0 if cfg.point_to_line else 0.0,
             ]
         )
 
@@ -107,6 +111,8 @@ class ParticleFilter:
         """Fold one scan in when due; True when the filter processed it."""
         if not self.due(odom_pose):
             return False
+        # numba's thread count is per calling thread: set it for this filter's kernels
+        nb.set_num_threads(self._threads)
         beams = prepare(scan, self.cfg)
         if self.last_odom is None:
             if beams.n_hits == 0:
@@ -137,18 +143,20 @@ class ParticleFilter:
         sxy = max(sig[0], sig[1])
         sigma = np.repeat(np.array([[sxy, sxy, sig[2]]]), n, axis=0)
         normals = self.rng.standard_normal((n, 3))
-        nb = len(beams.match_x)
-        if nb >= 3:
+        n_beams = len(beams.match_x)
+        if n_beams >= 3:
             steps = np.array(
                 [
                     cfg.lstep_m,
                     cfg.astep_rad,
                     cfg.match_levels,
-                    cfg.min_score_frac * nb,
+                    cfg.min_score_frac * n_beams,
                     cfg.lattice_m,
                     cfg.lattice_rad,
                     cfg.likelihood_gain,
                     1.0 if cfg.proposal == "gaussian" else 0.0,
+                    cfg.rescue_score_frac,
+                    cfg.rescue_yaw_step_rad,
                 ]
             )
             poses, dlogw, _scores = match_all(

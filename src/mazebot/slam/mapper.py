@@ -26,6 +26,8 @@ def live_config(c: SlamConfig) -> SlamConfig:
     kr = c.live_rotation_noise_scale
     return c.model_copy(
         update={
+            "particles": c.live_particles,
+            "threads": c.live_threads,
             "linear_update_m": c.live_linear_update_m,
             "angular_update_rad": c.live_angular_update_rad,
             "proposal": c.live_proposal,

@@ -8,10 +8,17 @@ to the nearest such mean point:
 * score      = Σ exp(−d² / 2σ_s²)               (what the hill climber maximises)
 * likelihood = Σ −d² / 2σ_l²,  or `null_lik` for a beam without a match  (log, per beam)
 
+With `point_to_line` (prm[6]), `d` is instead the distance to the line through the two nearest
+mean points (a beam may slide along a wall, as in point-to-plane ICP).
+
 `match_all` climbs from each particle's predicted pose in ±x, ±y, ±yaw steps, halving the steps
-when no move improves, and then (optionally) draws the new pose from the Gaussian fitted to the
-likelihood of a 3 × 3 × 3 lattice around the optimum times the motion prior (the improved
-proposal of Grisetti et al. 2007); the particle's log weight gains log Σ of that lattice.
+when no move improves, never leaving the particle's correction box. A climb that ends with a
+poor score (below `rescue_score_frac` × beams: a fast turn, a gap in the scans) is repeated
+from the best heading of a scan over the whole yaw box, and the better result kept. Then
+(optionally) the new pose is drawn from the Gaussian fitted to the likelihood of a 3 × 3 × 3
+lattice around the optimum times the motion prior (the improved proposal of Grisetti et al.
+2007); the particle's log weight gains log Σ of that lattice. Particles are matched in
+parallel threads (read-only maps; results do not depend on the thread count).
 """
 
 from __future__ import annotations
@@ -40,6 +47,7 @@ def evaluate(
     """(score, log-likelihood, matched beams) of one pose; prm = occ, σ_s², σ_l², null_lik
     (then yaw_starts, yaw_start_step_rad for the climber)."""
     occ, s2s, s2l, null_lik = prm[0], prm[1], prm[2], prm[3]
+    line = prm[6]
     side = table.shape[0]
     shift = 0
     while (1 << shift) < tile:
@@ -65,6 +73,8 @@ def evaluate(
         hx = int(math.floor((px - origin) * inv))
         hy = int(math.floor((py - origin) * inv))
         best = 1e18
+        best2 = 1e18
+        m1x = m1y = m2x = m2y = 0.0
         # the 3 × 3 window usually lies in one tile: look the tile up once
         t0 = _cell(table, cells, gx - 1, gy - 1, shift, side)
         same = t0 >= 0 and t0 == _cell(table, cells, gx + 1, gy + 1, shift, side)
@@ -98,7 +108,18 @@ def evaluate(
                 my = origin + (cy + 0.5) * res + cells[t, iy, ix, 3] / h
                 d2 = (ex - mx) * (ex - mx) + (ey - my) * (ey - my)
                 if d2 < best:
-                    best = d2
+                    best2, m2x, m2y = best, m1x, m1y
+                    best, m1x, m1y = d2, mx, my
+                elif d2 < best2:
+                    best2, m2x, m2y = d2, mx, my
+        if best < 1e17 and best2 < 1e17 and line > 0.5:
+            # point-to-line: the distance to the wall through the two nearest mean points
+            ux = m2x - m1x
+            uy = m2y - m1y
+            ll = ux * ux + uy * uy
+            if ll > 1e-8:
+                cr = (ex - m1x) * uy - (ey - m1y) * ux
+                best = min(best, cr * cr / ll)
         if best < 1e17:
             score += math.exp(-0.5 * best / s2s)
             lik -= 0.5 * best / s2l
@@ -200,6 +221,28 @@ def _climb(
 
 
 @nb.njit(cache=True)
+def _heading_scan(
+    table, cells, res, origin, tile, prior, mount, bx, by, fx, fy, prm, step, isig, bound
+):  # pragma: no cover - numba
+    """The best heading (by penalised score) on a grid of `step` over the yaw box, at the
+    odometry prediction's position: a wide start for the climber after a poor match."""
+    half = bound[2]
+    k = int(half / step)
+    best = -1e300
+    best_a = prior[2]
+    for i in range(-k, k + 1):
+        ca = prior[2] + i * step
+        sc, _l, _n = evaluate(
+            table, cells, res, origin, tile, prior[0], prior[1], ca, mount, bx, by, fx, fy, prm
+        )
+        sc -= _penalty(prior[0], prior[1], ca, prior, isig)
+        if sc > best:
+            best = sc
+            best_a = ca
+    return best_a
+
+
+@nb.njit(cache=True, parallel=True)
 def match_all(
     tables,
     cells,
@@ -222,7 +265,9 @@ def match_all(
 ):  # pragma: no cover - numba
     """Match every particle; returns (poses (N,3), log-weight increments (N,), scores (N,)).
 
-    steps = lstep_m, astep_rad, levels, min_score, lattice_m, lattice_rad, gain, use_lattice;
+    steps = lstep_m, astep_rad, levels, min_score, lattice_m, lattice_rad, gain, use_lattice,
+    rescue_score_frac, rescue_yaw_step_rad (a poor match, score < frac × beams, is tried again
+    from the best heading of a scan over the whole yaw box);
     prior (N,3) is each particle's odometry prediction and sigma (N,3) its motion-model σ
     (x, y, yaw), the Gaussian prior of the lattice; isig (N,3) = odometry_weight / σ weighs the
     same prior inside the climb (0: none) and bound (N,3) boxes it in (max_correction_sigma × σ); normals (N,3) are standard normal draws for the proposal.
@@ -233,7 +278,8 @@ def match_all(
     scores = np.empty(n)
     lstep, astep, levels, min_score = steps[0], steps[1], int(steps[2]), steps[3]
     dl, da, gain, use_lattice = steps[4], steps[5], steps[6], steps[7]
-    for p in range(n):
+    rescue_frac, rescue_step = steps[8], steps[9]
+    for p in nb.prange(n):  # particles are independent: one per thread
         table = tables[p]
         x, y, a, sc = _climb(
             table,
@@ -255,6 +301,19 @@ def match_all(
             isig[p],
             bound[p],
         )
+        if sc < rescue_frac * bx.shape[0]:  # poor match (a fast turn, a gap): widen the search
+            start = np.empty(3)
+            start[0], start[1] = prior[p, 0], prior[p, 1]
+            start[2] = _heading_scan(
+                table, cells, res, origin, tile, prior[p], mount, bx, by, fx, fy, prm,
+                rescue_step, isig[p], bound[p],
+            )  # fmt: skip
+            x2, y2, a2, sc2 = _climb(
+                table, cells, res, origin, tile, start, mount, bx, by, fx, fy, prm, lstep,
+                astep, levels, prior[p], isig[p], bound[p],
+            )  # fmt: skip
+            if sc2 > sc:
+                x, y, a, sc = x2, y2, a2, sc2
         scores[p] = sc
         if sc < min_score:  # matching failed: keep the odometry sample
             x, y, a = predicted[p, 0], predicted[p, 1], predicted[p, 2]
@@ -336,12 +395,14 @@ def refine(
     astep,
     levels,
     min_score,
+    isig,
 ):  # pragma: no cover
-    """Match one scan against one (final) map from `pose`; returns the pose and whether the
-    match was good enough (score ≥ min_score) to replace it."""
+    """Match one scan against one (final) map from `pose`, penalised by ½ Σ ((· − pose) ·
+    isig)² (isig = 0: pure matching); returns the pose and whether the match was good enough
+    (score ≥ min_score) to replace it."""
     x, y, a, sc = _climb(
         table, cells, res, origin, tile, pose, mount, bx, by, fx, fy, prm, lstep, astep, levels,
-        pose, np.zeros(3), np.full(3, np.inf),
+        pose, isig, np.full(3, np.inf),
     )  # fmt: skip
     out = np.empty(3)
     ok = sc >= min_score

@@ -5,8 +5,9 @@ Scans whose stamp falls into an odometry gap longer than `max_odom_gap_s` (or ou
 odometry's span) are not given to the filter. Every scan the filter did not process gets the
 best particle's last corrected pose composed with the odometry since
 (``pose = corrected_k ⊕ (odom_k⁻¹ ⊕ odom_scan)``); with `refine` ("skipped", the default) that
-pose is then the start of one scan match against the best particle's final map (kept only when
-the match scores at least `min_score_frac`). With `track` the odometry the filter sees between
+pose is then the start of one scan match against the best particle's final map, penalised by
+its distance to that start in motion-model σ (`refine_odometry_weight`), and kept only when the
+match scores at least `min_score_frac`. With `track` the odometry the filter sees between
 updates is itself scan-matched. Poses are in the map frame (the base pose at the first
 processed scan). Warnings (gaps, scans without hits) are returned, never raised.
 """
@@ -51,19 +52,29 @@ def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def refine_poses(pf: ParticleFilter, scans, poses: np.ndarray, todo: np.ndarray) -> np.ndarray:
-    """Match scans `todo` against the best particle's final map, starting from `poses`."""
+def refine_poses(
+    pf: ParticleFilter, scans, poses: np.ndarray, todo: np.ndarray, since: np.ndarray
+) -> np.ndarray:
+    """Match scans `todo` against the best particle's final map, starting from `poses`, with
+    the odometry prior of `refine_odometry_weight`: σ from the motion model applied to the
+    odometry `since` (n,3) the last processed scan."""
     cfg, pool = pf.cfg, pf.pool
     table = pool.tables[pf.best]
     out = poses.copy()
+    trans = np.hypot(since[:, 0], since[:, 1])
+    rot = np.abs(since[:, 2])
+    s_xy = np.maximum(cfg.srr * trans + cfg.str_ * rot, cfg.min_sigma_m)
+    s_a = np.maximum(cfg.stt * rot + cfg.srt * trans, cfg.min_sigma_rad)
+    w = cfg.refine_odometry_weight
     for i in todo:
         b = prepare(scans[i], cfg)
         if len(b.match_x) < 3:
             continue
+        isig = np.array([w / s_xy[i], w / s_xy[i], w / s_a[i]])
         out[i], _ok = refine(
             table, pool.cells, pool.res, pool.origin_m, pool.tile, poses[i], pf.mount, b.match_x,
             b.match_y, b.free_x, b.free_y, pf._prm, cfg.lstep_m, cfg.astep_rad, cfg.match_levels,
-            cfg.min_score_frac * len(b.match_x),
+            cfg.min_score_frac * len(b.match_x), isig,
         )  # fmt: skip
     return out
 
@@ -92,7 +103,7 @@ class _Tracker:
         new, _ok = refine(
             pool.tables[pf.best], pool.cells, pool.res, pool.origin_m, pool.tile, pred, pf.mount,
             b.match_x, b.match_y, b.free_x, b.free_y, pf._prm, cfg.lstep_m, cfg.astep_rad,
-            cfg.match_levels, cfg.min_score_frac * len(b.match_x),
+            cfg.match_levels, cfg.min_score_frac * len(b.match_x), np.zeros(3),
         )  # fmt: skip
         out = _relative(self.pose[None], new[None])[0]
         self.pose = new
@@ -161,7 +172,7 @@ def run_log(
             todo = np.flatnonzero(
                 ~processed if cfg.refine == "skipped" else np.ones(len(scans), bool)
             )
-            poses = refine_poses(pf, scans, poses, todo)
+            poses = refine_poses(pf, scans, poses, todo, rel)
     return SlamResult(
         stamps, poses, processed, pf.grid(), pf.steps, pf.resamples, pf.pool.tiles_in_use,
         pf.pool.nbytes, tuple(warnings),
