@@ -52,9 +52,9 @@ class TilePool:
             return
         cap = len(self.refc)
         new_cap = max(cap + cap // 2, cap + needed - int(self.top[0]) + 64)
-        cells = np.zeros((new_cap, self.tile, self.tile, 4), dtype=np.float32)
-        cells[:cap] = self.cells
-        self.cells = cells
+        # in place (realloc: a large block is remapped, not copied next to the old one, so the
+        # peak memory stays one pool); the pool is the only owner, kernels hold no views
+        self.cells.resize((new_cap, self.tile, self.tile, 4), refcheck=False)
         self.refc = np.concatenate([self.refc, np.zeros(new_cap - cap, dtype=np.int32)])
         top = int(self.top[0])
         free = np.empty(new_cap, dtype=np.int32)
