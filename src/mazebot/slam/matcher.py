@@ -44,8 +44,8 @@ def _cell(table, cells, gx, gy, shift, side):  # pragma: no cover - numba
 def evaluate(
     table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm
 ):  # pragma: no cover
-    """(score, log-likelihood, matched beams) of one pose; prm = occ, σ_s², σ_l², null_lik
-    (then yaw_starts, yaw_start_step_rad for the climber)."""
+    """(score, log-likelihood, matched beams) of one pose; prm = occ, σ_s², σ_l², null_lik,
+    yaw_starts, yaw_start_step_rad (for the climber), point_to_line (1 = on)."""
     occ, s2s, s2l, null_lik = prm[0], prm[1], prm[2], prm[3]
     line = prm[6]
     side = table.shape[0]
