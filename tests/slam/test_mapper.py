@@ -44,11 +44,14 @@ def test_live_rotation_noise_is_scaled_separately_from_the_offline_defaults() ->
     assert abs(d.srt - 0.3 * 0.1) < 1e-12 and abs(d.stt - 0.3 * 0.1) < 1e-12
 
 
-def test_live_mapper_takes_its_own_particles_and_threads() -> None:
+def test_live_mapper_takes_its_own_particles_threads_and_miss_measure() -> None:
     from mazebot.slam.config import SlamConfig
     from mazebot.slam.mapper import live_config
 
-    c = SlamConfig(particles=60, threads=0, live_particles=30, live_threads=1)
+    c = SlamConfig(
+        particles=60, threads=0, point_to_line=True, live_particles=30, live_threads=1,
+        live_point_to_line=False,
+    )  # fmt: skip
     live = live_config(c)
-    assert (live.particles, live.threads) == (30, 1)
-    assert (c.particles, c.threads) == (60, 0)
+    assert (live.particles, live.threads, live.point_to_line) == (30, 1, False)
+    assert (c.particles, c.threads, c.point_to_line) == (60, 0, True)

@@ -135,6 +135,11 @@ class SlamConfig(BaseModel):
         "nearest mean hit points (as point-to-plane ICP: a beam may slide along a wall), not "
         "to the nearest point",
     )
+    live_point_to_line: bool = Field(
+        False,
+        description="live mapper: see `point_to_line` (off: the 20-maze simulator benchmark "
+        "measured ATE 0.029 vs 0.039 m and wall precision 0.991 vs 0.987 without it)",
+    )
     match_levels: int = Field(5, ge=1, le=12, description="step halvings of the matcher")
     sigma_score_m: float = Field(0.05, gt=0, description="σ of the matcher's score kernel, m")
     sigma_lik_m: float = Field(0.075, gt=0, description="σ of the beam likelihood, m")

@@ -28,6 +28,7 @@ def live_config(c: SlamConfig) -> SlamConfig:
         update={
             "particles": c.live_particles,
             "threads": c.live_threads,
+            "point_to_line": c.live_point_to_line,
             "linear_update_m": c.live_linear_update_m,
             "angular_update_rad": c.live_angular_update_rad,
             "proposal": c.live_proposal,
