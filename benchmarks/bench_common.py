@@ -2,6 +2,17 @@
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def shared_dir() -> Path:
+    """The shared data (public SLAM logs, course worlds): MAZEBOT_SHARED, else ../shared."""
+    env = os.environ.get("MAZEBOT_SHARED")
+    return Path(env) if env else ROOT.parent / "shared"
+
 
 def parse_seeds(text: str) -> list[int]:
     """'1-20', '1,4,7' or a mix ('1-3,9') → the list of seeds."""

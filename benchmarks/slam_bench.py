@@ -20,11 +20,11 @@ import sys
 import tempfile
 from pathlib import Path
 
-from bench_common import parse_seeds
+from bench_common import parse_seeds, shared_dir
 from mazebot.atomic import atomic_write_text
 
 ROOT = Path(__file__).resolve().parents[1]
-DATA = Path(os.environ.get("MAZEBOT_SLAM_DATA", ROOT.parent / "shared" / "data" / "slam"))
+DATA = Path(os.environ.get("MAZEBOT_SLAM_DATA") or shared_dir() / "data" / "slam")
 
 
 def run(log: Path, particles: int | None, seed: int, work: Path) -> dict:

@@ -21,11 +21,11 @@ from multiprocessing import Pool
 from pathlib import Path
 from typing import Any
 
-from bench_common import parse_seeds
+from bench_common import parse_seeds, shared_dir
 from mazebot.atomic import atomic_write_text
 
 ROOT = Path(__file__).resolve().parents[1]
-GAZEBO = Path(os.environ.get("MAZEBOT_GAZEBO_DIR", ROOT.parent / "shared" / "worlds" / "gazebo"))
+GAZEBO = Path(os.environ.get("MAZEBOT_GAZEBO_DIR") or shared_dir() / "worlds" / "gazebo")
 
 
 def run_one(job: tuple[str, int, str, str, float]) -> dict[str, Any]:

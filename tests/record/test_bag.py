@@ -2,6 +2,7 @@ from __future__ import annotations
 
 import math
 import shutil
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -91,10 +92,8 @@ def test_a_bag_without_odometry_messages(tmp_path: Path) -> None:
         read_bag(write_bag(tmp_path / "c.bag", msgs))
 
 
-def test_slice_of_the_real_intel_bag(shared_dir: Path, tmp_path: Path) -> None:
-    src = shared_dir / "data" / "slam" / "intel.bag"
-    if not src.is_file():
-        pytest.skip("intel.bag not in the shared material")
+def test_slice_of_the_real_intel_bag(shared_file: Callable[[str], Path], tmp_path: Path) -> None:
+    src = shared_file("data/slam/intel.bag")
     from rosbags.rosbag1 import Reader
 
     ts = typestore()

@@ -19,6 +19,7 @@ from mazebot.runner import RunSpec, run_episode
 from mazebot.world.random_maze import random_world
 
 MAZEBOT = [sys.executable, "-m", "mazebot"]
+SMALL_WORLD = Path(__file__).resolve().parents[1] / "data" / "small-maze.world"  # shipped SDF
 
 
 def run(*args: str, cwd: Path, timeout: float = 240) -> subprocess.CompletedProcess[str]:
@@ -51,8 +52,8 @@ def test_run_writes_every_output(tmp_path: Path) -> None:
     )
 
 
-def test_run_takes_a_gazebo_world_directly(tmp_path: Path, gazebo_worlds: list[Path]) -> None:
-    world = next(w for w in gazebo_worlds if "2020" in w.name)
+def test_run_takes_a_gazebo_world_directly(tmp_path: Path) -> None:
+    world = SMALL_WORLD
     p = run("run", "--world", str(world), "--strategy", "wander", "--time", "30",
             "--out", str(tmp_path / "g"), "--quiet", cwd=tmp_path)  # fmt: skip
     assert p.returncode == 0, p.stderr

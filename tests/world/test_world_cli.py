@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -31,8 +32,8 @@ def test_random_then_show(tmp_path: Path) -> None:
     assert (tmp_path / "again.png").stat().st_size > 1000
 
 
-def test_import_gazebo_world(tmp_path: Path, shared_dir: Path) -> None:
-    src = shared_dir / "worlds" / "gazebo" / "mie443-2021-world_practice.world"
+def test_import_gazebo_world(tmp_path: Path, shared_file: Callable[[str], Path]) -> None:
+    src = shared_file("worlds/gazebo/mie443-2021-world_practice.world")
     r = run("world", "import", src, "-o", "practice.yaml", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     w = load_world(tmp_path / "practice.yaml")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -13,17 +14,19 @@ from mazebot.world.io import load_world, save_world
 from mazebot.world.model import Box, Cylinder, World
 from mazebot.world.sdf import load_sdf, parse_sdf
 
-# ---------------------------------------------------------------- the course's worlds
+# ---------------------------------------------------------------- the course's worlds (shared data)
+
+WORLD_2020 = "worlds/gazebo/mie443-2020-world_1.world"
 
 
 @pytest.fixture(scope="module")
-def world_2020(shared_dir: Path) -> World:
-    return load_sdf(shared_dir / "worlds" / "gazebo" / "mie443-2020-world_1.world")
+def world_2020(shared_file: Callable[[str], Path]) -> World:
+    return load_sdf(shared_file(WORLD_2020))
 
 
 @pytest.fixture(scope="module")
-def world_2021(shared_dir: Path) -> World:
-    return load_sdf(shared_dir / "worlds" / "gazebo" / "mie443-2021-world_practice.world")
+def world_2021(shared_file: Callable[[str], Path]) -> World:
+    return load_sdf(shared_file("worlds/gazebo/mie443-2021-world_practice.world"))
 
 
 def near(world: World, x: float, y: float, tol: float = 2e-3) -> list:
@@ -96,8 +99,10 @@ def test_imported_worlds_are_valid_and_round_trip(
         assert load_world(p) == w
 
 
-def test_load_world_dispatches_on_extension(shared_dir: Path, world_2020: World) -> None:
-    assert load_world(shared_dir / "worlds" / "gazebo" / "mie443-2020-world_1.world") == world_2020
+def test_load_world_dispatches_on_extension(
+    shared_file: Callable[[str], Path], world_2020: World
+) -> None:
+    assert load_world(shared_file(WORLD_2020)) == world_2020
 
 
 # ---------------------------------------------------------------- small SDF written here
