@@ -1,0 +1,241 @@
+"""`ExploreEnv`: the MIE443 contest as a Gymnasium environment.
+
+One `step` is one tick (``sim.dt_s``, 0.1 s of robot time): the action (a desired twist) goes
+through the safety governor (unless ``governor=False``) to the simulated TurtleBot 2; the mapper
+folds in the new odometry and scan. The pieces are the ones `mazebot run` measures — simulator,
+mapper, governor, ground truth and coverage — driven through their public APIs.
+
+- ``reset(seed=…, options={"world": …})`` draws a new random contest maze and start from the
+  environment's generator (seeded by ``seed``), or uses a world (a `World` or a world file path;
+  a world without a start gets a seeded random start). Every random draw of an episode — maze,
+  start, sensor and odometry noise, SLAM — comes from that generator: the same seed and actions
+  give the same episode.
+- Reward per step: ``reward_per_m2`` × the explorable free area newly marked free in the map
+  (coverage gained × explorable area: the same truth-checked set as the coverage measure, so
+  free cells seen through drift or beyond the walls earn nothing, and cells lost to drift cost)
+  − ``bump_penalty`` × bumper presses − ``time_penalty_per_s`` × ``dt_s``.
+- ``terminated``: coverage ≥ ``done_coverage`` (the maze is fully explored). ``truncated``: the
+  contest's time limit (``contest.time_limit_s``) is reached.
+- ``info`` every step: ``t_s``, ``coverage``, ``collisions`` (bumper presses so far),
+  ``violations`` (ticks breaking the speed rule on the true geometry, as the runner counts them),
+  ``violation`` (this tick), ``max_penetration_m``, ``governor_state`` / ``governor_reason``
+  (the governor's verdict; "off" without it), ``overridden`` (the governor changed the action),
+  ``cmd`` (the twist sent to the robot). On the last step of an episode also the map measures
+  ``wall_recall``, ``wall_precision``, ``false_free``.
+- ``render_mode="rgb_array"``: the dashboard's map view (`mazebot.gym.render`).
+
+Pure: no clock, no I/O except reading a world file named in the options or config.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+
+from mazebot.config import MazebotConfig
+from mazebot.errors import ConfigError, WorldError
+from mazebot.eval.measures import coverage, map_measures
+from mazebot.eval.truth import GroundTruth
+from mazebot.explore.base import Observation
+from mazebot.gym.config import GymConfig, gym_config, run_config
+from mazebot.gym.observe import Observer, action_space, action_twist
+from mazebot.mapping.base import Mapper, make_mapper
+from mazebot.msgs import BumperEvent, LaserScan, Pose2D, Twist
+from mazebot.safety import Governor
+from mazebot.sim.simulator import SimStep, Simulator
+from mazebot.world.model import World
+
+RESET_OPTIONS = ("world",)
+
+
+class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(
+        self,
+        render_mode: str | None = None,
+        config: MazebotConfig | dict[str, Any] | str | Path | None = None,
+        **options: Any,
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ConfigError(
+                f"render_mode: unknown mode '{render_mode}'; choose one of "
+                f"{', '.join(self.metadata['render_modes'])} or None"
+            )
+        self.render_mode = render_mode
+        self.config = run_config(config)
+        self.opts: GymConfig = gym_config(options, "mazebot.gym")
+        make_mapper(self.opts.mapper, self.config, np.random.default_rng(0))  # name check
+        self._world = self._load(self.opts.world, "world") if self.opts.world else None
+        self.action_space = action_space(self.config)
+        self._observe = Observer(self.config, self.opts)
+        self.observation_space = self._observe.space
+        self.dt_s = self.config.sim.dt_s
+        self.time_limit_s = self.config.contest.time_limit_s
+        self._view: Any = None
+        self.sim: Simulator | None = None
+
+    # -- episode set-up ----------------------------------------------------------------------
+    @staticmethod
+    def _load(world: Any, key: str) -> World:
+        if isinstance(world, World):
+            return world
+        if isinstance(world, str | Path):
+            from mazebot.world.io import load_world
+
+            return load_world(world)
+        raise WorldError(f"{key}: expected a World or a world file path, got {type(world)}")
+
+    def _episode_world(self, options: dict[str, Any] | None) -> World:
+        rng = self.np_random
+        opts = dict(options or {})
+        unknown = sorted(set(opts) - set(RESET_OPTIONS))
+        if unknown:
+            raise ConfigError(
+                f"reset options: unknown key '{unknown[0]}'; allowed: {', '.join(RESET_OPTIONS)}"
+            )
+        if opts.get("world") is not None:
+            world = self._load(opts["world"], "options.world")
+        elif self._world is not None:
+            world = self._world
+        else:
+            from mazebot.world.random_maze import random_world
+
+            world = random_world(int(rng.integers(2**31)))
+        if world.start is None:
+            from mazebot.world.random_maze import random_start
+
+            start = random_start(world, rng)
+            if start is None:
+                raise WorldError(f"{world.name}: no free place for the robot; add 'start:' to it")
+            world = world.with_start(start)
+        return world
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        super().reset(seed=seed)
+        world = self._episode_world(options)
+        sim_seed, map_seed = np.random.SeedSequence(int(self.np_random.integers(2**63))).spawn(2)
+        self.world = world
+        assert world.start is not None
+        self.start = world.start
+        self.sim = Simulator(world, self.config, np.random.default_rng(sim_seed))
+        self.mapper: Mapper = make_mapper(
+            self.opts.mapper, self.config, np.random.default_rng(map_seed)
+        )
+        self.governor = Governor(self.config) if self.opts.governor else None
+        self.truth = GroundTruth(world, self.start)
+        self.explorable_m2 = self.truth.n_explorable * self.truth.res**2
+        self.collisions = 0
+        self.violations = 0
+        self.max_penetration_m = 0.0
+        self._scan: LaserScan | None = None
+        self._scan_is_new = False
+        self.path: list[tuple[float, float]] = []
+        self._last = self.sim.reset()
+        self._sense(self._last)
+        self._map_version = -1
+        self.coverage = self._coverage()
+        self._cmd = Twist()
+        self._view = None
+        return self._obs(), self._info("reset", "", False)
+
+    # -- one tick ----------------------------------------------------------------------------
+    def _sense(self, st: SimStep) -> None:
+        truth = st.true_pose.relative_to(self.start) if self.mapper.needs_truth else None
+        self.pose: Pose2D = self.mapper.update(st.odom, st.scan, truth)
+        if st.scan is not None:
+            self._scan, self._scan_is_new = st.scan, True
+        p = self.pose
+        if not self.path or (p.x_m - self.path[-1][0]) ** 2 + (p.y_m - self.path[-1][1]) ** 2 >= (
+            0.02**2  # a path point every 2 cm, as the dashboard's (monitor.live.PATH_STEP_M)
+        ):
+            self.path.append((p.x_m, p.y_m))
+
+    def _coverage(self) -> float:
+        version = self.mapper.map_version
+        if version != self._map_version:
+            self._map_version = version
+            self.coverage = coverage(self.truth, self.mapper.grid())
+        return self.coverage
+
+    def step(
+        self, action: np.ndarray
+    ) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
+        if self.sim is None:
+            raise gym.error.ResetNeeded("call reset() before step()")
+        desired = action_twist(action, self.action_space)
+        st = self._last
+        state, reason = "off", ""
+        cmd = desired
+        if self.governor is not None:
+            obs = Observation(st.t_s, st.odom, self._scan, self._scan_is_new, st.bumpers, self.pose)
+            gov = self.governor.step(obs, self.mapper.grid(), desired, st.t_s)
+            cmd, state, reason = gov.twist, gov.state, gov.reason
+        self._scan_is_new = False
+        nxt = self.sim.step(cmd)
+        presses = sum(1 for e in nxt.bumper_events if e.state == BumperEvent.PRESSED)
+        self.collisions += presses
+        self.violations += int(nxt.violation)
+        self.max_penetration_m = max(self.max_penetration_m, nxt.penetration_m)
+        self._sense(nxt)
+        self._last, self._cmd = nxt, cmd
+        before = self.coverage
+        gained_m2 = (self._coverage() - before) * self.explorable_m2
+        o = self.opts
+        reward = o.reward_per_m2 * gained_m2 - o.bump_penalty * presses
+        reward -= o.time_penalty_per_s * self.dt_s
+        terminated = self.coverage >= o.done_coverage
+        truncated = not terminated and nxt.t_s >= self.time_limit_s - 1e-9
+        overridden = cmd.linear_x != desired.linear_x or cmd.angular_z != desired.angular_z
+        info = self._info(state, reason, overridden)
+        info["violation"] = bool(nxt.violation)
+        if terminated or truncated:
+            m = map_measures(self.truth, self.mapper.grid())
+            info.update(
+                wall_recall=m.wall_recall, wall_precision=m.wall_precision, false_free=m.false_free
+            )
+        return self._obs(), float(reward), bool(terminated), bool(truncated), info
+
+    def _obs(self) -> dict[str, np.ndarray]:
+        st = self._last
+        return self._observe(self._scan, st.odom, st.bumpers, self.mapper.grid(), self.pose)
+
+    def _info(self, state: str, reason: str, overridden: bool) -> dict[str, Any]:
+        return {
+            "t_s": self._last.t_s,
+            "coverage": self.coverage,
+            "collisions": self.collisions,
+            "violations": self.violations,
+            "violation": False,
+            "max_penetration_m": self.max_penetration_m,
+            "governor_state": state,
+            "governor_reason": reason,
+            "overridden": bool(overridden),
+            "cmd": np.array([self._cmd.linear_x, self._cmd.angular_z], dtype=np.float64),
+        }
+
+    # -- rendering ---------------------------------------------------------------------------
+    def render(self) -> np.ndarray | None:
+        if self.render_mode != "rgb_array":
+            return None
+        from mazebot.gym.render import MapView
+
+        if self.sim is None:
+            raise gym.error.ResetNeeded("call reset() before render()")
+        if self._view is None:
+            self._view = MapView(self.config, self.opts.render_size_px)
+        st = self._last
+        return self._view.draw(
+            self.mapper.grid(),
+            self.mapper.map_version,
+            self.pose,
+            st.true_pose.relative_to(self.start),
+            self.path,
+            self._scan,
+            st.bumpers,
+        )
