@@ -4,6 +4,7 @@ clients, many clients at once, cross-site refusal."""
 from __future__ import annotations
 
 import asyncio
+import itertools
 import json
 import threading
 import time
@@ -106,34 +107,53 @@ def test_clients_leave_mid_run_and_the_run_goes_on(live: LiveServer) -> None:
 
 
 def test_a_client_that_never_reads_does_not_hold_the_run(live: LiveServer) -> None:
-    """A stalled client (handshake, then never reads) only loses frames itself: the feed
-    finishes, a reading client sees the last frame, and the server keeps no backlog."""
-    n = 1000
+    """A stalled client (handshake, then never reads) only loses frames itself: the feed goes
+    on, a reading client sees every chunk's last frame, and the server keeps no backlog.
+
+    The socket buffers take the first few MB (a frame is ~4 kB; on a loaded machine nearly
+    every frame goes out one by one), so the feed goes on in chunks until the stalled client's
+    count stops moving; how many frames that takes depends on the load, the outcome does not.
+    """
+    chunk, max_chunks = 200, 40  # 8000 frames ≈ 30 MB offered: far beyond any socket buffer
     stalled = stalled_ws_client(live.port)
     try:
+        source = synthetic_frames(chunk * (max_chunks + 1), map_every=1)
 
-        async def main() -> tuple[float, list[dict], list[dict]]:
+        async def feed_chunk(good: object) -> list[dict]:
+            frames = list(itertools.islice(source, chunk))
+            await asyncio.to_thread(lambda: [live.on_frame(f) for f in frames])
+            last_t = frames[-1].t_s - 1e-6
+            return await collect(good, lambda r: r["type"] == "frame" and r["t_s"] >= last_t, 30)
+
+        async def main() -> tuple[list[dict], list[dict], list[dict], float]:
             async with websockets.connect(ws_url(live)) as good:
                 await collect(good, lambda r: r["type"] == "hello")
+                history: list[int] = []
+                for _ in range(max_chunks):
+                    await feed_chunk(good)
+                    stuck = min(live._health()["client_stats"], key=lambda c: c["sent"])
+                    history.append(stuck["sent"])
+                    if len(history) >= 3 and history[-1] == history[-3]:
+                        break  # unchanged over two chunks: held at a full socket
+                before = live._health()["client_stats"]
                 t0 = time.perf_counter()
-                await asyncio.to_thread(feed, live, n, 0.0, map_every=1)  # a map every tick
+                recs = await feed_chunk(good)
                 elapsed = time.perf_counter() - t0
-                last_t = (n - 1) * 0.1 - 1e-6
-                recs = await collect(good, lambda r: r["type"] == "frame" and r["t_s"] >= last_t)
-                return elapsed, recs, live._health()["client_stats"]
+                return before, live._health()["client_stats"], recs, elapsed
 
-        elapsed, recs, stats = asyncio.run(main())
+        before, after, recs, elapsed = asyncio.run(main())
     finally:
         stalled.close()
-    assert len(stats) == 2
-    stuck = min(stats, key=lambda s: s["sent"])
-    # the stalled client took what the socket buffers hold, then its frames were dropped ...
-    assert stuck["dropped"] > 0 and stuck["sent"] + stuck["dropped"] < n
-    assert stuck["sent"] < max(s["sent"] for s in stats)
-    # ... while the reading client saw the run to its last frame
-    assert recs[-1]["t_s"] == pytest.approx((n - 1) * 0.1)
-    assert live.frames_seen == n
-    assert elapsed < 60  # generous: it must finish, never wait on the stalled client
+    assert len(after) == 2
+    stuck_before = min(before, key=lambda c: c["sent"])
+    stuck = min(after, key=lambda c: c["sent"])
+    seen = live.frames_seen
+    # the stalled client took what the socket buffers hold, then nothing more ...
+    assert stuck["sent"] == stuck_before["sent"] and stuck["sent"] + stuck["dropped"] < seen
+    assert stuck["sent"] < max(c["sent"] for c in after)
+    # ... while the reading client saw the run to its last frame, without waiting on it
+    assert recs[-1]["t_s"] == pytest.approx((seen - 1) * 0.1)
+    assert elapsed < 30  # generous: a chunk takes well under a second unloaded
 
 
 def test_twenty_clients_at_once(live: LiveServer) -> None:
