@@ -14,6 +14,7 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
 	$(BIN)/pip install -q -e '.[dev]'
+	NUMBA_NUM_THREADS=1 $(BIN)/python -m mazebot.cli.kernels
 	touch $(STAMP)
 
 setup: $(STAMP)

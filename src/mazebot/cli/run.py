@@ -189,6 +189,11 @@ def register(app: typer.Typer) -> None:
             pace = parse_speed(speed)
         sinks.extend(make_sinks(spec, out_dir, live, host, port))
         console.print(f"seed {spec.seed}, world {spec.world.name}, output {out_dir}")
+        if not quiet:
+            from mazebot.cli.kernels import COMPILE_NOTE, kernels_cold
+
+            if kernels_cold():
+                console.print(COMPILE_NOTE)
         execute(spec, out_dir, sinks, realtime=pace > 0, speed=pace or 1.0, quiet=quiet)
 
 
