@@ -60,7 +60,7 @@ def run_one(job: tuple[int, str, str, float]) -> dict[str, Any]:
 
 
 def main() -> None:
-    from mazebot.explore.base import best_strategy
+    from mazebot.plugins import DEFAULT_STRATEGY
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", default="1-20")
@@ -69,7 +69,7 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--out", type=Path, default=None)
     a = ap.parse_args()
-    strategy = a.strategy or best_strategy()
+    strategy = a.strategy or DEFAULT_STRATEGY
     jobs = [(s, strategy, m, a.time) for s in parse_seeds(a.seeds) for m in ("odom", "slam")]
     with Pool(a.jobs) as pool:
         rows = pool.map(run_one, jobs, chunksize=1)

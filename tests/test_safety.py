@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from mazebot.config import MazebotConfig
-from mazebot.explore.base import Observation
 from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
-from mazebot.msgs import LaserScan, Odometry, Pose2D, Twist
+from mazebot.msgs import LaserScan, Observation, Odometry, Pose2D, Twist
+from mazebot.plugins import governor_sections
 from mazebot.safety import Governor, map_clearance_m
 from mazebot.sim.laser import scan_from_config
 
@@ -58,7 +58,7 @@ def obs(
 
 
 def test_open_space_passes_under_max_speed():
-    g = Governor(CFG)
+    g = Governor(governor_sections(CFG))
     out = g.step(obs(0.0), free_grid(), Twist(0.5, 0.3), 0.0)
     assert out.state == "limited"
     assert out.twist.linear_x <= CFG.contest.max_speed_mps
@@ -68,7 +68,7 @@ def test_open_space_passes_under_max_speed():
 
 
 def test_wall_ahead_in_scan_slows_before_near():
-    g = Governor(CFG)
+    g = Governor(governor_sections(CFG))
     # the laser sits 0.087 m behind the centre: a 0.65 m return is 0.563 m from the centre,
     # 0.385 m from the edge — not near yet, but within the margin + braking: slow now.
     out = g.step(obs(0.0, scan=make_scan(0.0, 0.65)), free_grid(), FAST, 0.0)
@@ -86,7 +86,7 @@ def test_wall_ahead_in_scan_slows_before_near():
 
 
 def test_memory_follows_the_odometry_frame():
-    g = Governor(CFG)
+    g = Governor(governor_sections(CFG))
     g.step(obs(0.0, scan=make_scan(0.0, 1.0)), free_grid(), FAST, 0.0)  # wall 0.913 m ahead
     # 0.4 m further on, facing the same way, the wall is 0.513 m from the centre
     moved = obs(0.1, pose=Pose2D(0.4, 0.0, 0.0), scan=make_scan(0.1, 3.0))
@@ -96,7 +96,7 @@ def test_memory_follows_the_odometry_frame():
 
 
 def test_wall_beside_known_only_from_map_slows_and_reverse_counts():
-    g = Governor(CFG)
+    g = Governor(governor_sections(CFG))
     grid = with_box(free_grid(), -1.0, 1.0, 0.45, 0.6)  # a wall 0.27 m from the left edge
     out = g.step(obs(0.0), grid, Twist(-0.2, 0.0), 0.0)
     assert out.state == "limited"
@@ -106,20 +106,20 @@ def test_wall_beside_known_only_from_map_slows_and_reverse_counts():
 def test_unknown_cells_near_count_as_obstacles_but_not_under_the_footprint():
     pose = Pose2D()
     unknown = free_grid(UNKNOWN)
-    assert map_clearance_m(pose, unknown, CFG, 0.8) < 0.05
+    assert map_clearance_m(pose, unknown, governor_sections(CFG), 0.8) < 0.05
     data = free_grid().data.copy()
     xs, ys = free_grid().cell_centres()
     data[np.hypot(xs, ys) < CFG.robot.radius_m] = UNKNOWN
     footprint_only = OccupancyGrid(0.05, -3.0, -3.0, data)
-    assert math.isinf(map_clearance_m(pose, footprint_only, CFG, 0.8))
+    assert math.isinf(map_clearance_m(pose, footprint_only, governor_sections(CFG), 0.8))
     cfg = CFG.model_copy(
         update={"safety": CFG.safety.model_copy(update={"unknown_is_obstacle": False})}
     )
-    assert math.isinf(map_clearance_m(pose, unknown, cfg, 0.8))
+    assert math.isinf(map_clearance_m(pose, unknown, governor_sections(cfg), 0.8))
 
 
 def test_nan_beams_count_as_close():
-    g = Governor(CFG)
+    g = Governor(governor_sections(CFG))
     r = np.full(CFG.laser.beams, 3.0)
     r[300:340] = np.nan
     out = g.step(obs(0.0, scan=make_scan(0.0, ranges=r)), free_grid(), FAST, 0.0)
@@ -128,7 +128,7 @@ def test_nan_beams_count_as_close():
 
 @pytest.mark.parametrize("which", [0, 1, 2])
 def test_pressed_bumper_refuses_forward_motion_but_allows_backing_and_turning(which):
-    g = Governor(CFG)
+    g = Governor(governor_sections(CFG))
     b = tuple(i == which for i in range(3))
     out = g.step(obs(0.0, bumpers=b), free_grid(), Twist(0.2, 0.5), 0.0)  # type: ignore[arg-type]
     assert out.state == "bumper"
@@ -139,7 +139,7 @@ def test_pressed_bumper_refuses_forward_motion_but_allows_backing_and_turning(wh
 
 
 def test_stale_scan_stops_and_resumes():
-    g = Governor(CFG)
+    g = Governor(governor_sections(CFG))
     s0 = make_scan(0.0)
     assert g.step(obs(0.0, scan=s0), free_grid(), FAST, 0.0).state == "ok"
     assert g.step(obs(0.4, scan=s0, new=False), free_grid(), FAST, 0.4).state == "ok"
@@ -151,12 +151,14 @@ def test_stale_scan_stops_and_resumes():
 
 
 def test_no_scan_yet_stops():
-    out = Governor(CFG).step(obs(0.0, scan=None, new=False), free_grid(), FAST, 0.0)
+    out = Governor(governor_sections(CFG)).step(
+        obs(0.0, scan=None, new=False), free_grid(), FAST, 0.0
+    )
     assert out.state == "stale_scan" and out.twist == Twist()
 
 
 def test_all_nan_scan_refuses_forward_then_stops_then_resumes():
-    g = Governor(CFG)
+    g = Governor(governor_sections(CFG))
     nan = make_scan(0.0, None)
     out = g.step(obs(0.0, scan=nan), free_grid(), Twist(0.2, 0.4), 0.0)
     assert out.state == "nan_scan" and out.twist.linear_x == 0.0 and out.twist.angular_z == 0.4
@@ -169,7 +171,7 @@ def test_all_nan_scan_refuses_forward_then_stops_then_resumes():
 
 
 def test_odometry_jump_stops_then_resumes():
-    g = Governor(CFG)
+    g = Governor(governor_sections(CFG))
     assert g.step(obs(0.0), free_grid(), FAST, 0.0).state == "ok"
     out = g.step(obs(0.1, pose=Pose2D(0.8, 0.0, 0.0)), free_grid(), FAST, 0.1)
     assert out.state == "odom_jump" and out.twist == Twist() and "0.80 m" in out.reason
@@ -181,12 +183,14 @@ def test_odometry_jump_stops_then_resumes():
 
 
 def test_nan_odometry_stops():
-    out = Governor(CFG).step(obs(0.0, pose=Pose2D(math.nan, 0.0, 0.0)), free_grid(), FAST, 0.0)
+    out = Governor(governor_sections(CFG)).step(
+        obs(0.0, pose=Pose2D(math.nan, 0.0, 0.0)), free_grid(), FAST, 0.0
+    )
     assert out.state == "odom_jump" and out.twist == Twist()
 
 
 def test_time_limit_stops():
-    g = Governor(CFG)
+    g = Governor(governor_sections(CFG))
     t = CFG.contest.time_limit_s
     assert g.step(obs(t - 0.1), free_grid(), FAST, t - 0.1).state == "ok"
     out = g.step(obs(t), free_grid(), FAST, t)
@@ -196,6 +200,6 @@ def test_time_limit_stops():
 def test_telemetry_is_json_serialisable():
     import json
 
-    g = Governor(CFG)
+    g = Governor(governor_sections(CFG))
     out = g.step(obs(0.0), free_grid(), FAST, 0.0)
     json.dumps(out.telemetry)

@@ -2,22 +2,42 @@
 
 Shared by the simulator loop (`mazebot.runner`) and the ROS node (`mazebot.ros.explorer_node`),
 so a robot runs exactly the code that was measured in simulation. Pure: time arrives with the
-messages, randomness from the generators passed in. The true pose reaches only a mapper that
-declares `needs_truth` (simulation's `truth` mapper), never the strategy.
+messages, randomness from the seed. The true pose reaches only a mapper that declares
+`needs_truth` (simulation's `truth` mapper), never the strategy.
+
+Seeding: `seed_streams(seed)` is the one split of a run's seed, `SeedSequence(seed).spawn(3)`:
+the simulator's generator, the mapper's and the strategy's. The Brain takes the last two from
+it, the simulator (the run loop, the ROS simulator node) the first, so one seed gives the same
+streams in simulation and on the robot.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
-from mazebot.explore.base import Observation, StrategyOutput, make_strategy
-from mazebot.mapping.base import make_mapper
+from mazebot.config import MazebotConfig
+from mazebot.explore.base import StrategyOutput
 from mazebot.mapping.grid import OccupancyGrid
-from mazebot.msgs import LaserScan, Odometry, Pose2D, Twist
+from mazebot.msgs import LaserScan, Observation, Odometry, Pose2D, Twist
+from mazebot.plugins import governor_sections, make_mapper, make_strategy
 from mazebot.safety import Governor, GovernorOutput
+
+
+@dataclass(frozen=True, slots=True)
+class SeedStreams:
+    sim: np.random.Generator
+    mapper: np.random.Generator
+    strategy: np.random.Generator
+
+
+def seed_streams(seed: int) -> SeedStreams:
+    """The generators of one run: simulator, mapper, strategy (independent, reproducible)."""
+    sim, mapper, strategy = (
+        np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(3)
+    )
+    return SeedStreams(sim, mapper, strategy)
 
 
 @dataclass(frozen=True, slots=True)
@@ -33,20 +53,12 @@ class Decision:
 
 
 class Brain:
-    def __init__(
-        self,
-        config: Any,
-        strategy: str,
-        mapper: str,
-        map_rng: np.random.Generator,
-        strategy_rng: np.random.Generator,
-    ) -> None:
+    def __init__(self, config: MazebotConfig, strategy: str, mapper: str, seed: int) -> None:
+        streams = seed_streams(seed)
         self.config = config
-        self.mapper = make_mapper(mapper, config, map_rng)
-        self.strategy = make_strategy(strategy)
-        self.strategy.reset(config, strategy_rng)
-        self.governor = Governor(config)
-        self.governor.reset()
+        self.mapper = make_mapper(mapper, config, streams.mapper)
+        self.strategy = make_strategy(strategy, config, streams.strategy)
+        self.governor = Governor(governor_sections(config))
         self.pose = Pose2D()
         self.scan: LaserScan | None = None
         self._scan_is_new = False

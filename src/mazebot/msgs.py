@@ -1,7 +1,8 @@
 """Messages: small frozen dataclasses that mirror the ROS messages field for field.
 
 `LaserScan` mirrors sensor_msgs/LaserScan, `Odometry` the 2D part of nav_msgs/Odometry,
-`BumperEvent` kobuki_msgs/BumperEvent, `Twist` the planar part of geometry_msgs/Twist. Every
+`BumperEvent` kobuki_msgs/BumperEvent, `Twist` the planar part of geometry_msgs/Twist;
+`Observation` bundles one tick's inputs for the strategies and the governor. Every
 message carries its stamp in robot time (seconds); the core never reads a clock, time arrives
 with the messages. Arrays inside messages are never mutated after construction.
 """
@@ -103,3 +104,20 @@ class BumperEvent:
 
 
 BUMPER_NAMES = ("left", "center", "right")
+
+
+@dataclass(frozen=True, slots=True)
+class Observation:
+    """What a strategy knows at one tick.
+
+    `odom`: latest odometry (odom frame = start pose as the wheels saw it). `scan`: the latest
+    scan (None until the first arrives); `scan_is_new` is True on the tick it arrived.
+    `bumpers`: (left, center, right) pressed now. `pose`: the mapper's estimate in the map frame.
+    """
+
+    t_s: float
+    odom: Odometry
+    scan: LaserScan | None
+    scan_is_new: bool
+    bumpers: tuple[bool, bool, bool]
+    pose: Pose2D

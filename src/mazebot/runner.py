@@ -5,26 +5,29 @@ drives it to the end, feeds every telemetry `Frame` to the sinks, and measures w
 one place a clock is read, for reporting and optional real-time pacing). A KeyboardInterrupt
 ends the run cleanly: the result up to that tick is returned, flagged `interrupted`.
 
-Seeding: `numpy.random.SeedSequence(seed).spawn(3)` gives the simulator, the mapper and the
-strategy their own generators, so a run is reproducible from its seed.
+Seeding: `mazebot.brain.seed_streams(seed)` gives the simulator, the mapper and the strategy
+their own generators (the same split as on the robot), so a run is reproducible from its seed.
+The run's length is the config's `contest.time_limit_s` (the one limit the loop, the governor,
+the strategies and the dashboard read); `RunSpec(time_s=...)` is an override of it.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import InitVar, dataclass, field
 from typing import Any
 
 import numpy as np
 
-from mazebot.brain import Brain
-from mazebot.config import MazebotConfig
+from mazebot.brain import Brain, seed_streams
+from mazebot.config import MazebotConfig, with_overrides
 from mazebot.eval.measures import map_measures
 from mazebot.eval.trajectory import ate_rmse, stuck_spans, t_reach
 from mazebot.eval.truth import GroundTruth
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import BumperEvent, Pose2D, Twist
+from mazebot.plugins import DEFAULT_MAPPER, DEFAULT_STRATEGY, simulator_sections
 from mazebot.sim.simulator import SimStep, Simulator
 from mazebot.telemetry import Frame, FrameSink
 from mazebot.world.model import World
@@ -42,14 +45,20 @@ TRAJECTORY_COLUMNS = (
 class RunSpec:
     world: World
     config: MazebotConfig = field(default_factory=MazebotConfig)
-    strategy: str = "wander"
-    mapper: str = "odom"
+    strategy: str = DEFAULT_STRATEGY
+    mapper: str = DEFAULT_MAPPER
     seed: int = 0
-    time_s: float | None = None  # None: config.contest.time_limit_s
+    time_s: InitVar[float | None] = None  # an override of config.contest.time_limit_s
+
+    def __post_init__(self, time_s: float | None) -> None:
+        if time_s is not None:
+            cfg = with_overrides(self.config, {"contest.time_limit_s": time_s}, "--time")
+            object.__setattr__(self, "config", cfg)
 
     @property
     def duration_s(self) -> float:
-        return self.time_s if self.time_s is not None else self.config.contest.time_limit_s
+        """The run's length: the config's `contest.time_limit_s`."""
+        return self.config.contest.time_limit_s
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -70,10 +79,8 @@ class Episode:
     def __init__(self, spec: RunSpec) -> None:
         self.spec = spec
         cfg = spec.config
-        ss = np.random.SeedSequence(spec.seed)
-        sim_rng, map_rng, strat_rng = (np.random.default_rng(s) for s in ss.spawn(3))
-        self.sim = Simulator(spec.world, cfg, sim_rng)
-        self.brain = Brain(cfg, spec.strategy, spec.mapper, map_rng, strat_rng)
+        self.sim = Simulator(spec.world, simulator_sections(cfg), seed_streams(spec.seed).sim)
+        self.brain = Brain(cfg, spec.strategy, spec.mapper, spec.seed)
         self.mapper, self.strategy, self.governor = (
             self.brain.mapper, self.brain.strategy, self.brain.governor,
         )  # fmt: skip
@@ -110,6 +117,7 @@ class Episode:
         frame = Frame(
             t_s=st.t_s,
             time_limit_s=self.spec.duration_s,
+            tick_s=self.spec.config.sim.dt_s,
             pose=self._est,
             odom_pose=st.odom.pose,
             cmd=gov.twist,

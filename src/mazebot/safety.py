@@ -36,13 +36,24 @@ from typing import Any
 
 import numpy as np
 
-from mazebot.config import MazebotConfig
-from mazebot.explore.base import Observation
 from mazebot.mapping.grid import OCCUPIED, UNKNOWN, OccupancyGrid
-from mazebot.msgs import Pose2D, Twist
+from mazebot.msgs import Observation, Pose2D, Twist
+from mazebot.safety_config import SafetyConfig
 from mazebot.scan_memory import ScanMemory
+from mazebot.sections import ContestConfig, LaserConfig, RobotConfig, SimConfig
 
 STATES = ("ok", "limited", "bumper", "stale_scan", "nan_scan", "odom_jump", "time_limit")
+
+
+@dataclass(frozen=True, slots=True)
+class GovernorSections:
+    """The config sections the governor reads (it is handed these, not the whole tree)."""
+
+    safety: SafetyConfig
+    contest: ContestConfig
+    robot: RobotConfig
+    laser: LaserConfig
+    sim: SimConfig
 
 
 @dataclass(frozen=True, slots=True)
@@ -53,7 +64,7 @@ class GovernorOutput:
     telemetry: dict[str, Any] = field(default_factory=dict)
 
 
-def scan_clearance_m(obs: Observation, config: MazebotConfig) -> float:
+def scan_clearance_m(obs: Observation, config: GovernorSections) -> float:
     """Edge-to-obstacle distance seen in the current scan (inf without a scan or a return)."""
     scan = obs.scan
     if scan is None or len(scan.ranges) == 0:
@@ -71,7 +82,7 @@ def scan_clearance_m(obs: Observation, config: MazebotConfig) -> float:
     return float(np.min(d)) - config.robot.radius_m
 
 
-def scan_points_odom(obs: Observation, config: MazebotConfig, stride: int) -> np.ndarray:
+def scan_points_odom(obs: Observation, config: GovernorSections, stride: int) -> np.ndarray:
     """Every `stride`-th beam endpoint of the current scan in the odometry frame (NaN or
     too-close beams at range_min, as `scan_clearance_m` counts them), shape (n, 2)."""
     scan = obs.scan
@@ -92,7 +103,7 @@ def scan_points_odom(obs: Observation, config: MazebotConfig, stride: int) -> np
 
 
 def map_clearance_m(
-    pose: Pose2D, grid: OccupancyGrid, config: MazebotConfig, reach_m: float
+    pose: Pose2D, grid: OccupancyGrid, config: GovernorSections, reach_m: float
 ) -> float:
     """Edge distance to the nearest occupied (or unknown, if so configured) map cell within
     ``reach_m`` of the centre; inf when there is none. Unknown cells under the footprint are
@@ -118,7 +129,7 @@ def map_clearance_m(
 class Governor:
     """Filters the desired twist each tick; see the module docstring for the rules."""
 
-    def __init__(self, config: MazebotConfig) -> None:
+    def __init__(self, config: GovernorSections) -> None:
         self.config = config
         self.reset()
 

@@ -18,7 +18,8 @@ from mazebot.msgs import LaserScan, Pose2D, Twist
 @dataclass(frozen=True, slots=True, eq=False)
 class Frame:
     t_s: float  # robot time since the start
-    time_limit_s: float
+    time_limit_s: float  # the config's contest.time_limit_s
+    tick_s: float  # the config's sim.dt_s (the control tick)
     pose: Pose2D  # the mapper's estimate, map frame
     odom_pose: Pose2D  # odometry, odom frame
     cmd: Twist  # what the governor sent to the base

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from mazebot.config import MazebotConfig
-from mazebot.explore.base import Observation, make_strategy
 from mazebot.explore.frontier_search import search
 from mazebot.mapping.grid import OccupancyGrid
-from mazebot.msgs import Odometry, Pose2D
+from mazebot.msgs import Observation, Odometry, Pose2D
+from mazebot.plugins import make_strategy
 from mazebot.runner import RunSpec, run_episode
 from mazebot.world.model import Box, World
 
@@ -56,16 +56,14 @@ def test_a_remembered_bump_blocks_the_way() -> None:
 
 
 def test_strategy_starts_with_a_look_around() -> None:
-    s = make_strategy("frontier")
-    s.reset(MazebotConfig(), np.random.default_rng(0))
+    s = make_strategy("frontier", MazebotConfig(), np.random.default_rng(0))
     obs = Observation(0.0, Odometry(0.0, Pose2D()), None, False, (False, False, False), Pose2D())
     out = s.step(obs, corridor(), 0.0)
     assert out.status == "scanning" and out.twist.angular_z > 0 and out.twist.linear_x == 0
 
 
 def test_strategy_backs_off_after_a_bump() -> None:
-    s = make_strategy("frontier")
-    s.reset(MazebotConfig(), np.random.default_rng(0))
+    s = make_strategy("frontier", MazebotConfig(), np.random.default_rng(0))
     obs = Observation(5.0, Odometry(5.0, Pose2D()), None, False, (False, True, False), Pose2D())
     out = s.step(obs, corridor(), 5.0)
     assert out.status == "bumper" and out.twist.linear_x < 0

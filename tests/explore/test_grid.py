@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 
 from mazebot.config import MazebotConfig
-from mazebot.explore.base import Observation, make_strategy
 from mazebot.explore.grid import GridExplorer
 from mazebot.explore.perception_grid import (
     BLOCKED,
@@ -18,7 +17,8 @@ from mazebot.explore.perception_grid import (
     grid_direction,
 )
 from mazebot.mapping.grid import OccupancyGrid
-from mazebot.msgs import LaserScan, Odometry, Pose2D
+from mazebot.msgs import LaserScan, Observation, Odometry, Pose2D
+from mazebot.plugins import make_strategy
 from mazebot.sim.laser import scan_from_config
 
 CFG = MazebotConfig()
@@ -45,14 +45,11 @@ def obs(
 
 
 def fresh(cfg: MazebotConfig = CFG) -> GridExplorer:
-    s = GridExplorer()
-    s.reset(cfg, np.random.default_rng(0))
-    return s
+    return GridExplorer(cfg.strategies.grid, cfg.contest, np.random.default_rng(0))
 
 
 def test_registered_and_telemetry_is_json():
-    s = make_strategy("grid")
-    s.reset(CFG, np.random.default_rng(0))
+    s = make_strategy("grid", CFG, np.random.default_rng(0))
     out = s.step(obs(0.0), MAP, 0.0)
     tele = out.telemetry
     json.dumps(tele)

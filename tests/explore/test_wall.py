@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from mazebot.config import MazebotConfig
-from mazebot.explore.base import Observation, make_strategy
 from mazebot.explore.wall import WallFollower
 from mazebot.mapping.grid import FREE, OCCUPIED, OccupancyGrid
-from mazebot.msgs import LaserScan, Odometry, Pose2D
+from mazebot.msgs import LaserScan, Observation, Odometry, Pose2D
+from mazebot.plugins import make_strategy
 
 CFG = MazebotConfig()
 WC = CFG.strategies.wall
@@ -40,9 +40,7 @@ def obs(t_s: float, pose: Pose2D, bumpers=(False, False, False)) -> Observation:
 
 
 def follower() -> WallFollower:
-    w = WallFollower()
-    w.reset(CFG, np.random.default_rng(0))
-    return w
+    return WallFollower(CFG.strategies.wall, CFG.robot, CFG.laser, np.random.default_rng(0))
 
 
 def wall_below(y_m: float):
@@ -50,8 +48,7 @@ def wall_below(y_m: float):
 
 
 def test_registered_and_telemetry():
-    s = make_strategy("wall")
-    s.reset(CFG, np.random.default_rng(0))
+    s = make_strategy("wall", CFG, np.random.default_rng(0))
     out = s.step(obs(0.0, Pose2D()), grid_with(wall_below(-WC.target_m)), 0.0)
     json.dumps(out.telemetry)
     assert out.telemetry["mode"] == "follow"

@@ -9,9 +9,9 @@ import pytest
 
 from mazebot.config import MazebotConfig
 from mazebot.errors import ConfigError
-from mazebot.mapping.base import make_mapper
 from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN
 from mazebot.msgs import LaserScan, Odometry, Pose2D
+from mazebot.plugins import make_mapper
 
 
 def scan(ranges: np.ndarray) -> LaserScan:

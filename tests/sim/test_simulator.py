@@ -9,6 +9,7 @@ import pytest
 
 from mazebot.config import MazebotConfig
 from mazebot.msgs import BumperEvent, Pose2D, Twist
+from mazebot.plugins import simulator_sections
 from mazebot.sim import Simulator, bumper_for_angle
 from mazebot.sim.geometry import WorldGeometry
 from mazebot.world.model import Box, Cylinder, World, distance_to_obstacles
@@ -23,7 +24,9 @@ def quiet_config() -> MazebotConfig:
 
 
 def sim(world: World, config: MazebotConfig | None = None, seed: int = 0) -> Simulator:
-    return Simulator(world, config or quiet_config(), np.random.default_rng(seed))
+    return Simulator(
+        world, simulator_sections(config or quiet_config()), np.random.default_rng(seed)
+    )
 
 
 @pytest.mark.parametrize(
@@ -141,7 +144,7 @@ def test_scan_ranges_in_the_simulator_match_geometry() -> None:
 def test_laser_noise_is_gaussian_with_configured_sigma() -> None:
     cfg = MazebotConfig.model_validate({"laser": {"noise_sigma_m": 0.02}})
     world = World(6.0, 6.0, (), Pose2D(3.0, 3.0, 0.0))
-    s = Simulator(world, cfg, np.random.default_rng(3))
+    s = Simulator(world, simulator_sections(cfg), np.random.default_rng(3))
     s.reset()
     exact = WorldGeometry.from_world(world).cast(3.0 - 0.087, 3.0, s.laser._offsets, 20.0)
     errs = np.concatenate([s.step(Twist()).scan.ranges - exact for _ in range(20)])
@@ -150,7 +153,7 @@ def test_laser_noise_is_gaussian_with_configured_sigma() -> None:
 
 def _trajectory(seed: int) -> np.ndarray:
     world = World(4.87, 4.87, (Box(2.5, 2.5, 1.0, 0.3, 30.0),), Pose2D(1.0, 1.0, 0.3))
-    s = Simulator(world, MazebotConfig(), np.random.default_rng(seed))
+    s = Simulator(world, simulator_sections(MazebotConfig()), np.random.default_rng(seed))
     s.reset()
     out = []
     for k in range(300):
@@ -169,7 +172,7 @@ def test_same_seed_same_trajectory_other_seed_differs() -> None:
 
 def test_odometry_drifts_from_the_true_path_with_the_default_bias() -> None:
     world = World(20.0, 20.0, (), Pose2D(2.0, 10.0, 0.0))
-    s = Simulator(world, MazebotConfig(), np.random.default_rng(1))
+    s = Simulator(world, simulator_sections(MazebotConfig()), np.random.default_rng(1))
     s.reset()
     for _ in range(400):  # 40 s straight at 0.25 m/s commanded
         st = s.step(Twist(0.25, 0.0))

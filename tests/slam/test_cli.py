@@ -79,6 +79,6 @@ def test_bad_inputs_exit_2_with_one_line(tmp_path: Path) -> None:
     assert p.returncode == 2 and "Traceback" not in p.stderr and "junk.bag" in p.stderr
     assert not (tmp_path / "o").exists()
     cfg = tmp_path / "c.yaml"
-    cfg.write_text("slam:\n  particlez: 3\n")
+    cfg.write_text("slam:\n  offline:\n    particlez: 3\n")
     p = _mazebot("slam", str(junk), "--config", str(cfg))
     assert p.returncode == 2 and "particles" in p.stderr

@@ -6,11 +6,11 @@ import numpy as np
 from slam_synth import WALLS, make_log, scan_at
 
 from mazebot.msgs import Pose2D
-from mazebot.slam.config import SlamConfig
+from mazebot.slam.config import FilterConfig
 from mazebot.slam.filter import ParticleFilter
 from mazebot.slam.offline import run_log
 
-CFG = SlamConfig(particles=8, linear_update_m=0.3, angular_update_rad=0.2, map_extent_m=40.0)
+CFG = FilterConfig(particles=8, linear_update_m=0.3, angular_update_rad=0.2, map_extent_m=40.0)
 
 
 def _errors(poses: np.ndarray, truth: list[Pose2D]) -> np.ndarray:
@@ -104,7 +104,7 @@ def test_heading_scan_finds_a_heading_far_outside_the_climbers_reach() -> None:
     from mazebot.slam.beams import prepare
     from mazebot.slam.matcher import _heading_scan, evaluate
 
-    cfg = SlamConfig(particles=1, map_extent_m=40.0)
+    cfg = FilterConfig(particles=1, map_extent_m=40.0)
     pf = ParticleFilter(cfg, np.random.default_rng(0), Pose2D())
     true = Pose2D(1.0, 1.0, 0.0)
     assert pf.step(Pose2D(), scan_at(true, 0.0))
@@ -126,7 +126,7 @@ def test_point_to_line_scores_beams_between_mapped_points_as_on_the_wall() -> No
     from mazebot.slam.beams import prepare
     from mazebot.slam.matcher import evaluate
 
-    cfg = SlamConfig(particles=1, map_extent_m=40.0)
+    cfg = FilterConfig(particles=1, map_extent_m=40.0)
     pf = ParticleFilter(cfg, np.random.default_rng(0), Pose2D())
     assert pf.step(Pose2D(), scan_at(Pose2D(1.0, 1.0, 0.0), 0.0))
     # a scan from 2 cm further on: its endpoints fall between the mapped mean hit points

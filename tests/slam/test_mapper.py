@@ -3,15 +3,15 @@ from __future__ import annotations
 import numpy as np
 from slam_synth import make_log
 
-from mazebot.config import MazebotConfig
-from mazebot.mapping.base import make_mapper, mapper_names
+from mazebot.config import MazebotConfig, config_from_dict, with_overrides
 from mazebot.msgs import Odometry, Pose2D
+from mazebot.plugins import make_mapper, mapper_names
 
 
 def test_slam_is_a_registered_mapper_that_tracks_the_robot() -> None:
     assert "slam" in mapper_names()
     cfg = MazebotConfig()
-    cfg = cfg.model_copy(update={"slam": cfg.slam.model_copy(update={"live_particles": 5})})
+    cfg = with_overrides(cfg, {"slam.live.particles": 5})
     m = make_mapper("slam", cfg, np.random.default_rng(0))
     assert m.name == "slam" and not m.needs_truth and m.slam_config.particles == 5
     assert m.grid().data.shape == (1, 1) and m.map_version == 0
@@ -29,29 +29,19 @@ def test_slam_is_a_registered_mapper_that_tracks_the_robot() -> None:
     assert 100 in near_left_wall
 
 
-def test_live_rotation_noise_is_scaled_separately_from_the_offline_defaults() -> None:
-    from mazebot.slam.config import SlamConfig
-    from mazebot.slam.mapper import live_config
-
-    c = SlamConfig(
-        srt=0.05, stt=0.05, srr=0.05, live_noise_scale=0.3, live_rotation_noise_scale=0.6
-    )
-    live = live_config(c)
-    assert abs(live.srt - 0.03) < 1e-12 and abs(live.stt - 0.03) < 1e-12
-    assert abs(live.srr - 0.015) < 1e-12 and abs(live.str_ - 0.015) < 1e-12
-    # the offline defaults changed (srt, stt 0.1 → 0.05) but the live mapper's did not
-    d = live_config(SlamConfig())
-    assert abs(d.srt - 0.3 * 0.1) < 1e-12 and abs(d.stt - 0.3 * 0.1) < 1e-12
+def test_live_defaults_differ_from_the_offline_ones_and_a_partial_live_section_keeps_them() -> None:
+    c = MazebotConfig().slam
+    assert (c.offline.particles, c.offline.threads, c.offline.point_to_line) == (60, 0, True)
+    assert (c.live.particles, c.live.threads, c.live.point_to_line) == (30, 1, False)
+    assert abs(c.live.srt - 0.03) < 1e-12 and abs(c.live.srr - 0.015) < 1e-12
+    # a YAML `slam.live` with one key overrides that key of the live defaults, nothing else
+    d = config_from_dict({"slam": {"live": {"particles": 12}, "offline": {"particles": 7}}}).slam
+    assert (d.live.particles, d.live.threads, d.live.proposal) == (12, 1, "gaussian")
+    assert (d.offline.particles, d.offline.proposal) == (7, "mode")
+    assert config_from_dict({"slam": {"live": {"str": 0.02}}}).slam.live.str_ == 0.02
 
 
-def test_live_mapper_takes_its_own_particles_threads_and_miss_measure() -> None:
-    from mazebot.slam.config import SlamConfig
-    from mazebot.slam.mapper import live_config
-
-    c = SlamConfig(
-        particles=60, threads=0, point_to_line=True, live_particles=30, live_threads=1,
-        live_point_to_line=False,
-    )  # fmt: skip
-    live = live_config(c)
-    assert (live.particles, live.threads, live.point_to_line) == (30, 1, False)
-    assert (c.particles, c.threads, c.point_to_line) == (60, 0, True)
+def test_the_slam_mapper_uses_the_live_section() -> None:
+    cfg = with_overrides(MazebotConfig(), {"slam.live.particles": 3, "slam.offline.particles": 9})
+    m = make_mapper("slam", cfg, np.random.default_rng(0))
+    assert m.slam_config.particles == 3 and m.slam_config == cfg.slam.live

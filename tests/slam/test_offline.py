@@ -5,11 +5,11 @@ from dataclasses import replace
 import numpy as np
 
 from mazebot.msgs import Pose2D
-from mazebot.slam.config import SlamConfig
+from mazebot.slam.config import FilterConfig
 from mazebot.slam.log import odometry_at
 from mazebot.slam.offline import run_log
 
-CFG = SlamConfig(particles=4, linear_update_m=0.3, angular_update_rad=0.2, map_extent_m=40.0)
+CFG = FilterConfig(particles=4, linear_update_m=0.3, angular_update_rad=0.2, map_extent_m=40.0)
 
 
 def test_odometry_interpolation_and_gaps(synthetic_log) -> None:

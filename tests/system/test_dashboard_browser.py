@@ -161,7 +161,9 @@ def test_replay_page_pauses_and_seeks(browser_page: Any, tmp_path: Path) -> None
     page = browser_page
     world = world_from_dict(BUMP_WORLD, "bump-test")
     recorder = TelemetryRecorder(tmp_path)
-    run_episode(RunSpec(world, strategy="grid", seed=4, time_s=40.0), sinks=[recorder])
+    run_episode(
+        RunSpec(world, strategy="grid", mapper="odom", seed=4, time_s=40.0), sinks=[recorder]
+    )
     recorder.close()
     replay = ReplayServer(read_telemetry(tmp_path))
     bg = BackgroundServer(replay.app, "127.0.0.1", 0).start()

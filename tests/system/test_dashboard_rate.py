@@ -23,7 +23,7 @@ pytestmark = pytest.mark.timeout(120)
 
 
 def test_at_least_ten_updates_a_second() -> None:
-    spec = RunSpec(random_world(5), strategy="wander", seed=5, time_s=16.0)
+    spec = RunSpec(random_world(5), strategy="wander", mapper="odom", seed=5, time_s=16.0)
     live = LiveServer("127.0.0.1", 0).start()
     arrivals: list[float] = []
     connected = threading.Event()

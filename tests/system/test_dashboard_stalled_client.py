@@ -46,7 +46,7 @@ def stalled_client(port: int) -> socket.socket:
 
 def test_paced_run_keeps_its_pace_with_a_stalled_client() -> None:
     robot_s, speed = 12.0, 4.0
-    spec = RunSpec(random_world(2), strategy="wander", seed=2, time_s=robot_s)
+    spec = RunSpec(random_world(2), strategy="wander", mapper="odom", seed=2, time_s=robot_s)
     live = LiveServer("127.0.0.1", 0).start()
     stalled = stalled_client(live.port)
     last_t: list[float] = []

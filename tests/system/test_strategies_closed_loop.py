@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from mazebot.explore.base import strategy_names
+from mazebot.plugins import strategy_names
 from mazebot.runner import RunSpec, run_episode
 from mazebot.world.random_maze import random_world
 

@@ -19,7 +19,7 @@ def register(app: typer.Typer) -> None:
         strategy: Annotated[
             str | None, typer.Option(help="frontier | grid | wall | wander")
         ] = None,
-        mapper: Annotated[str, typer.Option(help="slam | odom")] = "odom",
+        mapper: Annotated[str | None, typer.Option(help="slam | odom")] = None,
         seed: Annotated[
             int, typer.Option(help="seed of the strategy's and mapper's randomness")
         ] = 0,
@@ -46,4 +46,5 @@ def register(app: typer.Typer) -> None:
         from mazebot.cli.run import resolve_world
         from mazebot.ros.sim_node import run_sim
 
-        run_sim(resolve_world(world, seed), load_config(config), seed)
+        cfg = load_config(config)
+        run_sim(resolve_world(world, seed, radius_m=cfg.robot.radius_m), cfg, seed)

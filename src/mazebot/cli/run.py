@@ -17,27 +17,21 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-from mazebot.config import MazebotConfig, load_config
+from mazebot.config import MazebotConfig, load_config, with_overrides
 from mazebot.errors import ConfigError
-from mazebot.explore.base import best_strategy, strategy_names
-from mazebot.mapping.base import mapper_names
 from mazebot.msgs import Pose2D
+from mazebot.plugins import DEFAULT_MAPPER, DEFAULT_STRATEGY, check_mapper, check_strategy
 from mazebot.runner import Episode, RunSpec, run_episode
-from mazebot.world.model import World
+from mazebot.world.model import ROBOT_RADIUS_M, World
 
 console = Console()
-DEFAULT_MAPPER = "odom"
-
-
-def default_mapper() -> str:
-    return "slam" if "slam" in mapper_names() else DEFAULT_MAPPER
 
 
 def parse_start(text: str | None) -> Pose2D | None:
     """`--start x,y,yaw_deg` → a pose (validated against the world by the caller)."""
     if text is None:
         return None
-    from mazebot.world.io import pose_from_deg
+    from mazebot.world.model import pose_from_deg
 
     try:
         x, y, yaw = (float(v) for v in text.split(","))
@@ -48,24 +42,33 @@ def parse_start(text: str | None) -> Pose2D | None:
     return pose_from_deg(x, y, yaw)
 
 
-def resolve_world(world_path: Path | None, seed: int, start: Pose2D | None = None) -> World:
-    """The world to run: a file (its start, or a seeded random start) or a seeded random maze."""
+def resolve_world(
+    world_path: Path | None,
+    seed: int,
+    start: Pose2D | None = None,
+    radius_m: float = ROBOT_RADIUS_M,
+) -> World:
+    """The world to run: a file (its start, or a seeded random start) or a seeded random maze,
+    checked for a robot of `radius_m` (the config's `robot.radius_m`)."""
     from mazebot.errors import WorldError
     from mazebot.world.io import load_world
     from mazebot.world.random_maze import random_start, random_world
 
-    world = random_world(seed) if world_path is None else load_world(world_path)
+    if world_path is None:
+        world = random_world(seed, radius_m=radius_m)
+    else:
+        world = load_world(world_path, radius_m)
     if start is not None:
         from mazebot.world.footprint import start_fits
 
-        if not start_fits(world, start):
+        if not start_fits(world, start, radius_m):
             raise WorldError(
-                f"--start: the robot (radius 0.178 m) at ({start.x_m}, {start.y_m}) overlaps an "
-                f"obstacle or a wall of {world.name}; pick a free place"
+                f"--start: the robot (radius {radius_m:g} m) at ({start.x_m}, {start.y_m}) "
+                f"overlaps an obstacle or a wall of {world.name}; pick a free place"
             )
         return world.with_start(start)
     if world.start is None:
-        start = random_start(world, np.random.default_rng(seed))
+        start = random_start(world, np.random.default_rng(seed), radius_m)
         if start is None:
             raise WorldError(f"{world_path}: no free place for the robot; add 'start:' to it")
         world = world.with_start(start)
@@ -74,19 +77,20 @@ def resolve_world(world_path: Path | None, seed: int, start: Pose2D | None = Non
 
 def check_names(strategy: str | None, mapper: str | None) -> tuple[str, str]:
     """Defaults and validation of --strategy and --mapper (one-line errors)."""
-    from mazebot.errors import did_you_mean
-    from mazebot.explore.base import make_strategy
+    return (
+        check_strategy(strategy or DEFAULT_STRATEGY, "--strategy"),
+        check_mapper(mapper or DEFAULT_MAPPER, "--mapper"),
+    )
 
-    strategy = strategy or best_strategy()
-    if strategy not in strategy_names():
-        make_strategy(strategy)  # raises the one-line error
-    mapper = mapper or default_mapper()
-    if mapper not in mapper_names():
-        raise ConfigError(
-            f"--mapper: unknown mapper '{mapper}'{did_you_mean(mapper, mapper_names())}; "
-            f"choose one of {', '.join(mapper_names())}"
-        )
-    return strategy, mapper
+
+def apply_time(config: MazebotConfig, time_s: float | None) -> MazebotConfig:
+    """`--time` is an override of `contest.time_limit_s` (one limit for the loop, the governor,
+    the strategies and the dashboard)."""
+    if time_s is None:
+        return config
+    if time_s <= 0:
+        raise ConfigError(f"--time: must be positive seconds of robot time, got {time_s}")
+    return with_overrides(config, {"contest.time_limit_s": time_s}, "--time")
 
 
 def build_spec(
@@ -101,10 +105,9 @@ def build_spec(
     config: MazebotConfig = load_config(config_path)
     seed = secrets.randbelow(2**31) if seed is None else seed
     strategy, mapper = check_names(strategy, mapper)
-    if time_s is not None and time_s <= 0:
-        raise ConfigError(f"--time: must be positive seconds of robot time, got {time_s}")
-    world_ = resolve_world(world, seed, parse_start(start))
-    return RunSpec(world_, config, strategy, mapper, seed, time_s)
+    config = apply_time(config, time_s)
+    world_ = resolve_world(world, seed, parse_start(start), config.robot.radius_m)
+    return RunSpec(world_, config, strategy, mapper, seed)
 
 
 def default_out(seed: int) -> Path:
@@ -137,7 +140,7 @@ def execute(
         )
 
         def on_tick(ep: Episode) -> None:
-            if ep.sim._tick % 10 == 0:
+            if ep.sim.tick % 10 == 0:
                 progress.update(task, completed=ep.t_s, coverage=ep.coverage)
 
         result = run_episode(spec, sinks=sinks, realtime=realtime, speed=speed, on_tick=on_tick)
@@ -170,7 +173,10 @@ def register(app: typer.Typer) -> None:
         start: Annotated[str | None, typer.Option(help="start pose 'x,y,yaw_deg'")] = None,
         strategy: Annotated[str | None, typer.Option(help="grid | wall | wander | ...")] = None,
         mapper: Annotated[str | None, typer.Option(help="slam | odom | truth")] = None,
-        time: Annotated[float | None, typer.Option("--time", help="robot seconds (480)")] = None,
+        time: Annotated[
+            float | None,
+            typer.Option("--time", help="robot seconds (overrides contest.time_limit_s, 480)"),
+        ] = None,
         out: Annotated[Path | None, typer.Option(help="output directory")] = None,
         realtime: Annotated[bool, typer.Option(help="pace the run at real time")] = False,
         config: Annotated[Path | None, typer.Option(help="YAML config file")] = None,

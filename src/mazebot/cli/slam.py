@@ -77,7 +77,7 @@ def slam_cmd(
     )
 
     from mazebot.atomic import atomic_write_bytes, atomic_write_text
-    from mazebot.config import load_config
+    from mazebot.config import load_config, with_overrides
     from mazebot.msgs import Pose2D
     from mazebot.record.mapfile import write_map
     from mazebot.slam.offline import run_log
@@ -85,9 +85,9 @@ def slam_cmd(
 
     t0 = time.perf_counter()
     cfg = load_config(config)
-    slam_cfg = (
-        cfg.slam if particles is None else cfg.slam.model_copy(update={"particles": particles})
-    )
+    if particles is not None:
+        cfg = with_overrides(cfg, {"slam.offline.particles": particles}, "--particles")
+    slam_cfg = cfg.slam.offline
     rel = load_relations(relations) if relations is not None else None
     log = read_log(file, scan_topic, odom_topic)
     console = Console(stderr=True)

@@ -1,21 +1,6 @@
-"""Exploration strategies behind one small interface (see `mazebot.explore.base`)."""
+"""Exploration strategies behind one small interface (see `mazebot.explore.base`); the table of
+built-in strategies is `mazebot.plugins`."""
 
-from mazebot.explore.base import (
-    Observation,
-    Strategy,
-    StrategyOutput,
-    best_strategy,
-    make_strategy,
-    register_strategy,
-    strategy_names,
-)
+from mazebot.explore.base import Observation, Strategy, StrategyOutput
 
-__all__ = [
-    "Observation",
-    "Strategy",
-    "StrategyOutput",
-    "best_strategy",
-    "make_strategy",
-    "register_strategy",
-    "strategy_names",
-]
+__all__ = ["Observation", "Strategy", "StrategyOutput"]

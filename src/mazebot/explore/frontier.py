@@ -24,7 +24,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from mazebot.explore.base import Observation, StrategyOutput, register_strategy
+from mazebot.explore.base import Observation, StrategyOutput
 from mazebot.explore.config import FrontierConfig
 from mazebot.explore.frontier_search import Frontier, SearchResult, search
 from mazebot.mapping.grid import OccupancyGrid
@@ -38,12 +38,14 @@ class _Goal:
     look_yaw_rad: float
 
 
-@register_strategy("frontier")
 class FrontierExplorer:
     name: ClassVar[str] = "frontier"
 
-    def reset(self, config: Any, rng: np.random.Generator) -> None:
-        self.cfg: FrontierConfig = config.strategies.frontier
+    def __init__(self, config: FrontierConfig, rng: np.random.Generator) -> None:
+        self.cfg = config
+        self.reset(rng)
+
+    def reset(self, rng: np.random.Generator) -> None:
         self.rng = rng
         self.mode = "look"
         self.look_left_rad = 2 * math.pi

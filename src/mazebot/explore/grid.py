@@ -18,7 +18,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from mazebot.explore.base import Observation, Status, StrategyOutput, register_strategy
+from mazebot.explore.base import Observation, Status, StrategyOutput
 from mazebot.explore.config import GridConfig
 from mazebot.explore.grid_maneuvers import (
     NONE,
@@ -31,23 +31,22 @@ from mazebot.explore.grid_maneuvers import (
 from mazebot.explore.perception_grid import BLOCKED, UNEXPLORED, PerceptionGrid, grid_direction
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Twist
+from mazebot.sections import ContestConfig
 
 
-@register_strategy("grid")
 class GridExplorer:
     name: ClassVar[str] = "grid"
 
-    def __init__(self) -> None:
-        from mazebot.config import MazebotConfig
-
-        self.reset(MazebotConfig(), np.random.default_rng(0))
+    def __init__(
+        self, config: GridConfig, contest: ContestConfig, rng: np.random.Generator
+    ) -> None:
+        self.cfg = config
+        self.time_limit_s = float(contest.time_limit_s)
+        self.reset(rng)
 
     # -- state -------------------------------------------------------------------------
-    def reset(self, config: Any, rng: np.random.Generator) -> None:
-        self.config = config
-        self.cfg: GridConfig = config.strategies.grid
+    def reset(self, rng: np.random.Generator) -> None:
         c = self.cfg
-        self.time_limit_s = float(config.contest.time_limit_s)
         self.pg = PerceptionGrid(c.grid_size, c.cell_m, c.max_visits)
         self.now_s = 0.0
         self.linear = 0.0

@@ -30,14 +30,15 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
-from mazebot.explore.base import Observation, Status, StrategyOutput, register_strategy
+from mazebot.explore.base import Observation, Status, StrategyOutput
 from mazebot.explore.config import WallConfig
 from mazebot.mapping.grid import OCCUPIED, OccupancyGrid
 from mazebot.msgs import Pose2D, Twist
+from mazebot.sections import LaserConfig, RobotConfig
 
 REACH_M = 1.6  # map window around the robot that the follower looks at
 CANDIDATES = np.radians(np.arange(-90.0, 181.0, 10.0))  # headings tried, robot frame
@@ -72,19 +73,22 @@ def scan_points(obs: Observation, mount_x_m: float) -> tuple[np.ndarray, bool]:
     return pts, blind
 
 
-@register_strategy("wall")
 class WallFollower:
     name: ClassVar[str] = "wall"
 
-    def __init__(self) -> None:
-        from mazebot.config import MazebotConfig
+    def __init__(
+        self,
+        config: WallConfig,
+        robot: RobotConfig,
+        laser: LaserConfig,
+        rng: np.random.Generator,
+    ) -> None:
+        self.cfg = config
+        self.radius_m = float(robot.radius_m)
+        self.mount_x_m = float(laser.mount_x_m)
+        self.reset(rng)
 
-        self.reset(MazebotConfig(), np.random.default_rng(0))
-
-    def reset(self, config: Any, rng: np.random.Generator) -> None:
-        self.cfg: WallConfig = config.strategies.wall
-        self.radius_m = float(config.robot.radius_m)
-        self.mount_x_m = float(config.laser.mount_x_m)
+    def reset(self, rng: np.random.Generator) -> None:
         self.mode = "seek"
         self.mode_since_s = 0.0
         self.find_turned_rad = 0.0

@@ -9,26 +9,24 @@ for a second, then turns away from the bumped side. It never reports "done".
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
-from mazebot.explore.base import Observation, StrategyOutput, register_strategy
+from mazebot.explore.base import Observation, StrategyOutput
+from mazebot.explore.config import WanderConfig
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Twist
 
 
-@register_strategy("wander")
 class Wander:
     name: ClassVar[str] = "wander"
 
-    def __init__(self) -> None:
-        self.turn_until_s = -1.0
-        self.turn_sign = 1.0
-        self.backup_until_s = -1.0
+    def __init__(self, config: WanderConfig, rng: np.random.Generator) -> None:
+        self.cfg = config
+        self.reset(rng)
 
-    def reset(self, config: Any, rng: np.random.Generator) -> None:
-        self.cfg = config.strategies.wander
+    def reset(self, rng: np.random.Generator) -> None:
         self.rng = rng
         self.turn_until_s = -1.0
         self.backup_until_s = -1.0

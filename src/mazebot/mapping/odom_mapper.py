@@ -3,7 +3,7 @@
 Both fold every valid beam into a log-odds grid (`mazebot.mapping.raytrace`) at the pose they
 trust. `odom` trusts wheel odometry — this is *not* SLAM, it is the baseline SLAM must beat.
 `truth` trusts the simulator's true pose (map frame), to measure exploration apart from mapping
-error. The map frame is the start pose; the grid is square, `config.mapper.size_m` on a side,
+error. The map frame is the start pose; the grid is square, `mapper.size_m` on a side,
 centred on the start.
 """
 
@@ -14,18 +14,16 @@ from typing import ClassVar
 
 import numpy as np
 
-from mazebot.config import MazebotConfig
-from mazebot.mapping.base import register_mapper
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.mapping.raytrace import integrate_scan
 from mazebot.msgs import LaserScan, Odometry, Pose2D
+from mazebot.sections import LaserConfig, MapperConfig
 
 
 class LogOddsMap:
     """A square log-odds grid centred on the map origin, with a cached OccupancyGrid view."""
 
-    def __init__(self, config: MazebotConfig) -> None:
-        m = config.mapper
+    def __init__(self, m: MapperConfig, laser: LaserConfig) -> None:
         self.resolution_m = m.resolution_m
         n = int(math.ceil(m.size_m / m.resolution_m))
         self.origin_m = -0.5 * n * m.resolution_m
@@ -33,7 +31,7 @@ class LogOddsMap:
         self.data = np.full((n, n), -1, dtype=np.int8)
         self.occ_threshold, self.free_threshold = 0.85, -0.85
         self.hit, self.miss, self.clamp = m.hit_log_odds, m.miss_log_odds, m.clamp_log_odds
-        self.mount_x_m = config.laser.mount_x_m
+        self.mount_x_m = laser.mount_x_m
         self.version = 0
         self._cache: OccupancyGrid | None = None
 
@@ -61,8 +59,8 @@ class LogOddsMap:
 class _PoseMapper:
     needs_truth: ClassVar[bool] = False
 
-    def __init__(self, config: MazebotConfig, rng: np.random.Generator) -> None:
-        self.map = LogOddsMap(config)
+    def __init__(self, config: MapperConfig, laser: LaserConfig, rng: np.random.Generator) -> None:
+        self.map = LogOddsMap(config, laser)
         self.pose = Pose2D()
 
     def _integrate(self, pose: Pose2D, scan: LaserScan | None) -> Pose2D:
@@ -79,7 +77,6 @@ class _PoseMapper:
         return self.map.version
 
 
-@register_mapper("odom")
 class OdomMapper(_PoseMapper):
     """Maps at the odometry pose (the odom frame starts at the start pose = the map frame)."""
 
@@ -89,7 +86,6 @@ class OdomMapper(_PoseMapper):
         return self._integrate(odom.pose, scan)
 
 
-@register_mapper("truth")
 class TruthMapper(_PoseMapper):
     """Maps at the true pose in the map frame (simulation only; for measuring exploration)."""
 

@@ -58,6 +58,7 @@ def synthetic_frames(
         yield Frame(
             t_s=t,
             time_limit_s=time_limit_s,
+            tick_s=TICK_S,
             pose=pose,
             odom_pose=Pose2D(pose.x_m * 1.01, pose.y_m, pose.yaw_rad),
             cmd=Twist(0.2, 0.2),

@@ -1,7 +1,7 @@
 """`mazebot ros explore`: the explorer as a ROS 1 node on the TurtleBot 2 topics.
 
 Subscribes `odom` (nav_msgs/Odometry), `scan` (sensor_msgs/LaserScan) and
-`mobile_base/events/bumper` (kobuki_msgs/BumperEvent); every 0.1 s it runs the same `Brain` as
+`mobile_base/events/bumper` (kobuki_msgs/BumperEvent); every `sim.dt_s` (0.1 s) it runs the same `Brain` as
 the simulator (mapper → strategy → governor) and publishes geometry_msgs/Twist on
 `cmd_vel_mux/input/teleop`, and the map (nav_msgs/OccupancyGrid, frame `map` = the start
 pose) on `map` once a second when it changed. Robot time is the odometry stamp since the first
@@ -14,9 +14,8 @@ from __future__ import annotations
 import threading
 from typing import Any
 
-import numpy as np
-
 from mazebot.brain import Brain
+from mazebot.config import MazebotConfig
 from mazebot.msgs import BumperEvent, LaserScan, Odometry
 from mazebot.ros import convert
 from mazebot.ros.env import import_ros
@@ -32,7 +31,7 @@ TOPICS = {
 
 
 class ExplorerNode:
-    def __init__(self, config: Any, strategy: str, mapper: str, seed: int, rate_hz: float = 10.0):
+    def __init__(self, config: MazebotConfig, strategy: str, mapper: str, seed: int):
         self.rospy = rospy = import_ros()
         from geometry_msgs.msg import Twist as RosTwist
         from nav_msgs.msg import OccupancyGrid as RosGrid
@@ -40,10 +39,7 @@ class ExplorerNode:
         from sensor_msgs.msg import LaserScan as RosScan
 
         self._twist_cls, self._grid_cls = RosTwist, RosGrid
-        map_rng, strat_rng = (
-            np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2)
-        )
-        self.brain = Brain(config, strategy, mapper, map_rng, strat_rng)
+        self.brain = Brain(config, strategy, mapper, seed)
         self.lock = threading.Lock()
         self.t0_s: float | None = None
         self.odom: Odometry | None = None
@@ -57,7 +53,7 @@ class ExplorerNode:
         rospy.Subscriber(TOPICS["odom"], RosOdometry, self._on_odom, queue_size=5)
         rospy.Subscriber(TOPICS["scan"], RosScan, self._on_scan, queue_size=2)
         rospy.Subscriber(TOPICS["bumper"], bumper_event_class(), self._on_bumper, queue_size=10)
-        self.timer = rospy.Timer(rospy.Duration(1.0 / rate_hz), self._tick)
+        self.timer = rospy.Timer(rospy.Duration(config.sim.dt_s), self._tick)
 
     # -- callbacks: convert and store, nothing else ----------------------------------------
     def _t0(self, stamp_s: float) -> float:
@@ -79,7 +75,7 @@ class ExplorerNode:
             with self.lock:
                 self.bumpers[ev.bumper] = ev.state == BumperEvent.PRESSED
 
-    # -- the 10 Hz tick ----------------------------------------------------------------------
+    # -- the tick (sim.dt_s) ----------------------------------------------------------------------
     def _tick(self, _event: Any) -> None:
         with self.lock:
             odom, scan, bumpers = self.odom, self.scan, tuple(self.bumpers)
@@ -100,7 +96,7 @@ class ExplorerNode:
             self.timer.shutdown()
 
 
-def run_explorer(config: Any, strategy: str, mapper: str, seed: int) -> None:
+def run_explorer(config: MazebotConfig, strategy: str, mapper: str, seed: int) -> None:
     rospy = import_ros()
     rospy.init_node("mazebot_explorer", disable_signals=False)
     node = ExplorerNode(config, strategy, mapper, seed)

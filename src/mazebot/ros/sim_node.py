@@ -2,8 +2,9 @@
 
 Publishes `odom`, `scan` and `mobile_base/events/bumper` as the Kobuki driver and
 depthimage_to_laserscan do, and drives the simulated base from `cmd_vel_mux/input/teleop`
-(the base stops 0.6 s after the last command, as kobuki_node does). Steps once per 0.1 s of
-wall time; the ROS stamps are the node's clock. For trying the explorer node without Gazebo.
+(the base stops `robot.cmd_timeout_s` after the last command, as kobuki_node does). Steps once
+per `sim.dt_s` of wall time; the ROS stamps are the node's clock. Its noise comes from the
+simulator's stream of `seed_streams(seed)`, as in `mazebot run`. For trying the explorer node without Gazebo.
 """
 
 from __future__ import annotations
@@ -11,9 +12,10 @@ from __future__ import annotations
 import threading
 from typing import Any
 
-import numpy as np
-
+from mazebot.brain import seed_streams
+from mazebot.config import MazebotConfig
 from mazebot.msgs import Twist
+from mazebot.plugins import simulator_sections
 from mazebot.ros import convert
 from mazebot.ros.env import import_ros
 from mazebot.ros.explorer_node import TOPICS
@@ -23,14 +25,14 @@ from mazebot.world.model import World
 
 
 class SimNode:
-    def __init__(self, world: World, config: Any, seed: int) -> None:
+    def __init__(self, world: World, config: MazebotConfig, seed: int) -> None:
         self.rospy = rospy = import_ros()
         from geometry_msgs.msg import Twist as RosTwist
         from nav_msgs.msg import Odometry as RosOdometry
         from sensor_msgs.msg import LaserScan as RosScan
 
         self._classes = (RosOdometry, RosScan, bumper_event_class())
-        self.sim = Simulator(world, config, np.random.default_rng(seed))
+        self.sim = Simulator(world, simulator_sections(config), seed_streams(seed).sim)
         self.step = self.sim.reset()
         self.lock = threading.Lock()
         self.cmd: Twist | None = None
@@ -57,7 +59,7 @@ class SimNode:
             self.bump_pub.publish(convert.bumper_to_ros(ev, bump_cls))
 
 
-def run_sim(world: World, config: Any, seed: int) -> None:
+def run_sim(world: World, config: MazebotConfig, seed: int) -> None:
     rospy = import_ros()
     rospy.init_node("mazebot_sim")
     SimNode(world, config, seed)

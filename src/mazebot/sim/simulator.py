@@ -19,9 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mazebot.config import MazebotConfig
 from mazebot.errors import WorldError
 from mazebot.msgs import BumperEvent, LaserScan, Odometry, Pose2D, Twist, wrap_angle
+from mazebot.sections import ContestConfig, LaserConfig, OdometryConfig, RobotConfig, SimConfig
 from mazebot.sim.geometry import WorldGeometry
 from mazebot.sim.laser import Laser
 from mazebot.sim.odometry import odometry_params
@@ -30,6 +30,17 @@ from mazebot.world.model import World
 
 CONTACT_TOLERANCE_M = 2e-3
 _BUMPER_LIMITS_RAD = (math.radians(30.0), math.radians(90.0))
+
+
+@dataclass(frozen=True, slots=True)
+class SimSections:
+    """The config sections the simulator reads (it is handed these, not the whole tree)."""
+
+    robot: RobotConfig
+    laser: LaserConfig
+    odometry: OdometryConfig
+    contest: ContestConfig
+    sim: SimConfig
 
 
 @dataclass(frozen=True, slots=True)
@@ -67,7 +78,7 @@ def bumper_for_angle(angle_rad: float) -> int | None:
 
 
 class Simulator:
-    def __init__(self, world: World, config: MazebotConfig, rng: np.random.Generator) -> None:
+    def __init__(self, world: World, config: SimSections, rng: np.random.Generator) -> None:
         if world.start is None:
             raise WorldError(f"{world.name}: world has no start pose; add 'start:' or pass --start")
         self.world = world
@@ -95,6 +106,11 @@ class Simulator:
         return self._observe(
             (), self.pose, Twist(), False, d - self.config.robot.radius_m, 0.0, False, 0.0
         )
+
+    @property
+    def tick(self) -> int:
+        """Ticks stepped since the last reset."""
+        return self._tick
 
     def step(self, cmd: Twist | None) -> SimStep:
         """Act for one tick. `cmd=None` means no command arrived (the base times out)."""

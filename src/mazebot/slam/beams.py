@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mazebot.msgs import LaserScan
-from mazebot.slam.config import SlamConfig
+from mazebot.slam.config import FilterConfig
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -39,7 +39,7 @@ def _even(idx: np.ndarray, most: int) -> np.ndarray:
     return idx[np.linspace(0, len(idx) - 1, most).round().astype(np.int64)]
 
 
-def prepare(scan: LaserScan, cfg: SlamConfig) -> Beams:
+def prepare(scan: LaserScan, cfg: FilterConfig) -> Beams:
     r = np.asarray(scan.ranges, dtype=np.float64)
     ang = scan.angle_min + scan.angle_increment * np.arange(len(r))
     reach = min(cfg.usable_range_m, scan.range_max) if scan.range_max > 0 else cfg.usable_range_m

@@ -1,38 +1,31 @@
 """SLAM parameters (owned by mazebot.slam); every field documents its unit.
 
-Defaults were chosen by measurement on the Intel Research Lab and ACES logs and in the simulator
-(see docs/benchmarks.md, section "SLAM").
+One filter config (`FilterConfig`), nested twice in `SlamConfig`: `offline` (`mazebot slam` on
+a recorded log) and `live` (the `slam` mapper in the simulator and on the robot). The live
+section has its own defaults (`LIVE_DEFAULTS`); a YAML `slam.live` mapping overrides them key by
+key. Defaults were chosen by measurement on the Intel Research Lab and ACES logs and in the
+simulator (see docs/benchmarks.md, section "SLAM").
 """
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 
-class SlamConfig(BaseModel):
+class FilterConfig(BaseModel):
+    """One particle filter's settings (`ParticleFilter`, `run_log`); the offline defaults."""
+
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
-    particles: int = Field(
-        60, ge=1, le=1000, description="number of particles (offline: `mazebot slam`)"
-    )
+    particles: int = Field(60, ge=1, le=1000, description="number of particles")
     threads: int = Field(
         0,
         ge=0,
         le=256,
-        description="offline: threads of the matching and map-update kernels (particles run "
-        "in parallel; 0 = one per core)",
-    )
-    live_threads: int = Field(
-        1,
-        ge=0,
-        le=256,
-        description="live mapper: threads of those kernels (1 leaves the other cores to the "
-        "simulator or the robot's nodes and keeps update latency steady; 0 = one per core)",
-    )
-    live_particles: int = Field(
-        30, ge=1, le=1000, description="live mapper (simulator, robot): number of particles"
+        description="threads of the matching and map-update kernels (particles run in parallel; "
+        "0 = one per core)",
     )
     resolution_m: float = Field(0.05, gt=0, description="map cell size, m")
     tile_cells: Literal[8, 16, 32, 64, 128] = Field(
@@ -46,33 +39,6 @@ class SlamConfig(BaseModel):
     )
     angular_update_rad: float = Field(
         0.25, ge=0, description="... or after this much rotation since the last one, rad"
-    )
-    live_linear_update_m: float = Field(
-        0.1, ge=0, description="live mapper (simulator, robot): travel between processed scans, m"
-    )
-    live_angular_update_rad: float = Field(
-        0.1, ge=0, description="live mapper: rotation between processed scans, rad"
-    )
-    live_proposal: Literal["gaussian", "mode"] = Field(
-        "gaussian", description="live mapper: the proposal (see `proposal`)"
-    )
-    live_match_from: Literal["sample", "odometry"] = Field(
-        "odometry", description="live mapper: where matching starts (see `match_from`)"
-    )
-    live_odometry_weight: float = Field(
-        1.0, ge=0, description="live mapper: see `odometry_weight` (narrow FOV: trust odometry)"
-    )
-    live_noise_scale: float = Field(
-        0.3,
-        gt=0,
-        description="live mapper: factor on srr, str and the σ floors (the TurtleBot's "
-        "wheel + gyro odometry is far better than a Radish log's), 1",
-    )
-    live_rotation_noise_scale: float = Field(
-        0.6,
-        gt=0,
-        description="live mapper: factor on srt and stt (0.6 × 0.05 = 0.03, the value the "
-        "simulator benchmark measured), 1",
     )
     srr: float = Field(0.05, ge=0, description="translation σ per metre of translation, m/m")
     srt: float = Field(
@@ -135,11 +101,6 @@ class SlamConfig(BaseModel):
         "nearest mean hit points (as point-to-plane ICP: a beam may slide along a wall), not "
         "to the nearest point",
     )
-    live_point_to_line: bool = Field(
-        False,
-        description="live mapper: see `point_to_line` (off: the 20-maze simulator benchmark "
-        "measured ATE 0.029 vs 0.039 m and wall precision 0.991 vs 0.987 without it)",
-    )
     match_levels: int = Field(5, ge=1, le=12, description="step halvings of the matcher")
     sigma_score_m: float = Field(0.05, gt=0, description="σ of the matcher's score kernel, m")
     sigma_lik_m: float = Field(0.075, gt=0, description="σ of the beam likelihood, m")
@@ -181,3 +142,49 @@ class SlamConfig(BaseModel):
     resample_threshold: float = Field(
         0.5, gt=0, le=1, description="resample when N_eff < this × particles"
     )
+
+
+# The live mapper's settings where they differ from the offline ones, measured in the simulator
+# (docs/benchmarks.md, "SLAM in the simulator"): fewer particles on one thread (leaves the other
+# core to the simulator or the robot's nodes), updates every 0.1 m / 0.1 rad, the Gaussian
+# proposal from the odometry prediction with the odometry prior, no point-to-line (ATE 0.029 vs
+# 0.039 m over 20 mazes), and the motion noise scaled to the TurtleBot's wheel + gyro odometry
+# (0.3 × srr, str and the σ floors; 0.6 × srt and stt), far better than a Radish log's.
+LIVE_DEFAULTS: dict[str, Any] = {
+    "particles": 30,
+    "threads": 1,
+    "point_to_line": False,
+    "linear_update_m": 0.1,
+    "angular_update_rad": 0.1,
+    "proposal": "gaussian",
+    "match_from": "odometry",
+    "odometry_weight": 1.0,
+    "srr": 0.015,
+    "srt": 0.03,
+    "str_": 0.015,
+    "stt": 0.03,
+    "min_sigma_m": 0.0015,
+    "min_sigma_rad": 0.0015,
+}
+
+
+class SlamConfig(BaseModel):
+    """`offline`: `mazebot slam` (its `--particles` overrides `offline.particles`); `live`: the
+    `slam` mapper of `mazebot run` and `mazebot ros explore`."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    offline: FilterConfig = FilterConfig()
+    live: FilterConfig = FilterConfig(**LIVE_DEFAULTS)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _live_defaults(cls, data: Any) -> Any:
+        """A partial `live:` mapping overrides the live defaults, not the offline ones."""
+        if isinstance(data, dict) and isinstance(data.get("live"), dict):
+            live = data["live"]
+            defaults = {
+                k: v for k, v in LIVE_DEFAULTS.items() if not (k == "str_" and "str" in live)
+            }
+            return {**data, "live": {**defaults, **live}}
+        return data

@@ -26,7 +26,7 @@ import numpy as np
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import LaserScan, Pose2D
 from mazebot.slam.beams import Beams, prepare
-from mazebot.slam.config import SlamConfig
+from mazebot.slam.config import FilterConfig
 from mazebot.slam.matcher import match_all
 from mazebot.slam.raycast import integrate
 from mazebot.slam.tilemap import TilePool, render
@@ -49,7 +49,7 @@ class ParticleFilter:
 
     def __init__(
         self,
-        cfg: SlamConfig,
+        cfg: FilterConfig,
         rng: np.random.Generator,
         mount: Pose2D,
         initial_pose: Pose2D | None = None,

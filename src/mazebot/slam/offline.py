@@ -22,7 +22,7 @@ import numpy as np
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Pose2D
 from mazebot.slam.beams import prepare
-from mazebot.slam.config import SlamConfig
+from mazebot.slam.config import FilterConfig
 from mazebot.slam.filter import ParticleFilter, _compose
 from mazebot.slam.log import RecordedLog, odometry_at
 from mazebot.slam.matcher import refine
@@ -112,7 +112,7 @@ class _Tracker:
 
 def run_log(
     log: RecordedLog,
-    cfg: SlamConfig,
+    cfg: FilterConfig,
     rng: np.random.Generator,
     mount: Pose2D,
     max_odom_gap_s: float = 1.0,

@@ -26,7 +26,6 @@ _LAZY = {
     "random_start": "mazebot.world.random_maze",
     "render_world": "mazebot.world.render",
     "draw_world": "mazebot.world.render",
-    "reachable_mask": "mazebot.world.cspace",
     "unreachable_free_cells": "mazebot.world.cspace",
 }
 

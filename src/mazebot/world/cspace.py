@@ -5,7 +5,8 @@ Pure numpy/scipy, no I/O. Cells are squares of `cell_m` whose centres lie at ((i
 free when the exact distance from its centre to every obstacle and wall is at least the required
 clearance (robot radius + margin). Components use 4-connectivity: two 4-adjacent free cells are
 joined by a segment whose clearance is at least `clearance_m - cell_m / 2`, so a 4-connected
-component is truly traversable by the robot disc whenever that stays above `ROBOT_RADIUS_M`.
+component is truly traversable by the robot disc whenever that stays above its radius.
+The radius is a parameter (`clearance_for(radius_m)`); the defaults are the default robot's.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from mazebot.world.model import ROBOT_RADIUS_M, Obstacle, World, obstacle_distan
 
 CELL_M = 0.02
 MARGIN_M = 0.05
-CLEARANCE_M = ROBOT_RADIUS_M + MARGIN_M
+CLEARANCE_M = ROBOT_RADIUS_M + MARGIN_M  # the default robot's; see clearance_for
 _FOUR = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], dtype=bool)
 
 
@@ -42,6 +43,11 @@ class CSpaceRaster:
         col = int(np.clip(np.floor(x_m / self.cell_m), 0, len(self.xs_m) - 1))
         row = int(np.clip(np.floor(y_m / self.cell_m), 0, len(self.ys_m) - 1))
         return row, col
+
+
+def clearance_for(radius_m: float) -> float:
+    """The clearance a robot disc of `radius_m` needs: its radius plus the margin."""
+    return radius_m + MARGIN_M
 
 
 def cell_centres(
@@ -88,7 +94,11 @@ def label_free(free: np.ndarray) -> tuple[np.ndarray, int]:
 
 
 def start_components(
-    raster: CSpaceRaster, labels: np.ndarray, start: Pose2D, clearance_m: float
+    raster: CSpaceRaster,
+    labels: np.ndarray,
+    start: Pose2D,
+    clearance_m: float,
+    radius_m: float = ROBOT_RADIUS_M,
 ) -> set[int]:
     """Labels of the free components the robot reaches from the start.
 
@@ -98,7 +108,7 @@ def start_components(
     row, col = raster.cell_of(start.x_m, start.y_m)
     if labels[row, col] > 0:
         return {int(labels[row, col])}
-    reach = clearance_m - ROBOT_RADIUS_M + raster.cell_m
+    reach = clearance_m - radius_m + raster.cell_m
     cols = np.abs(raster.xs_m - start.x_m) <= reach
     rows = np.abs(raster.ys_m - start.y_m) <= reach
     sub = labels[np.ix_(rows, cols)]
@@ -108,28 +118,18 @@ def start_components(
 
 
 def _reachable(
-    world: World, start: Pose2D | None, cell_m: float, clearance_m: float
+    world: World, start: Pose2D | None, cell_m: float, radius_m: float
 ) -> tuple[np.ndarray, np.ndarray]:
     start = start if start is not None else world.start
     if start is None:
         raise ValueError("a start pose is needed (the world has none)")
+    clearance_m = clearance_for(radius_m)
     raster = clearance_raster(world, cell_m)
     free = raster.free(clearance_m)
     labels, _ = label_free(free)
-    keep = sorted(start_components(raster, labels, start, clearance_m))
+    keep = sorted(start_components(raster, labels, start, clearance_m, radius_m))
     reach = np.isin(labels, keep) if keep else np.zeros(labels.shape, dtype=bool)
     return free, reach
-
-
-def reachable_mask(
-    world: World,
-    start: Pose2D | None = None,
-    *,
-    cell_m: float = CELL_M,
-    clearance_m: float = CLEARANCE_M,
-) -> np.ndarray:
-    """Free cells (robot disc + margin fits) connected to the start (default: the world's start)."""
-    return _reachable(world, start, cell_m, clearance_m)[1]
 
 
 def unreachable_free_cells(
@@ -137,8 +137,8 @@ def unreachable_free_cells(
     start: Pose2D | None = None,
     *,
     cell_m: float = CELL_M,
-    clearance_m: float = CLEARANCE_M,
+    radius_m: float = ROBOT_RADIUS_M,
 ) -> int:
     """How many cells fit the robot disc (plus margin) but are not connected to the start."""
-    free, reach = _reachable(world, start, cell_m, clearance_m)
+    free, reach = _reachable(world, start, cell_m, radius_m)
     return int(free.sum() - reach.sum())

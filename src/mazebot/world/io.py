@@ -4,7 +4,7 @@ Guarantees:
 - `load_world` returns a valid `World` or raises `WorldError` whose message is one line naming the
   file, the key, what is wrong and what is allowed. Valid means: every size is positive, every
   obstacle's footprint lies inside [0, width] × [0, height], and the start pose (when given) leaves
-  the robot disc (radius `ROBOT_RADIUS_M`) clear of every obstacle and wall.
+  the robot disc (radius `radius_m`, by default the config's `robot.radius_m`) clear of every obstacle and wall.
 - `save_world` writes version 1 through a temporary file and `os.replace`, so a reader never sees
   a half-written file; `load_world(save_world(w))` equals `w` exactly (floats are written with
   `repr`, start yaws as the shortest decimal degree that reproduces the same radians).
@@ -25,7 +25,7 @@ from mazebot.atomic import atomic_write_bytes
 from mazebot.errors import WorldError, did_you_mean
 from mazebot.msgs import Pose2D, wrap_angle
 from mazebot.world.footprint import arena_overflow_m, inside_arena, start_fits
-from mazebot.world.model import ROBOT_RADIUS_M, Box, Cylinder, Obstacle, World
+from mazebot.world.model import ROBOT_RADIUS_M, Box, Cylinder, Obstacle, World, pose_from_deg
 
 WORLD_VERSION = 1
 SDF_SUFFIXES = (".world", ".sdf")
@@ -39,11 +39,6 @@ _CYL_REQUIRED = ("type", "x", "y", "radius")
 _START_REQUIRED = ("x", "y")
 _START_OPTIONAL = ("yaw_deg",)
 _OBSTACLE_TYPES = ("box", "cylinder")
-
-
-def pose_from_deg(x_m: float, y_m: float, yaw_deg: float) -> Pose2D:
-    """The start pose for a yaw in degrees, as `load_world` builds it (yaw wrapped to [-π, π))."""
-    return Pose2D(float(x_m), float(y_m), wrap_angle(math.radians(yaw_deg)))
 
 
 def yaw_to_deg(yaw_rad: float) -> float:
@@ -121,7 +116,7 @@ def _number(source: str, key: str, value: Any, *, positive: bool = False) -> flo
 # ---------------------------------------------------------------- dict -> World
 
 
-def world_from_dict(data: Any, source: str) -> World:
+def world_from_dict(data: Any, source: str, radius_m: float = ROBOT_RADIUS_M) -> World:
     """Build and validate a `World` from a parsed version-1 document; `source` names the file."""
     top = _mapping(
         source, "(top level)", data, "a world file is a mapping with 'version: 1' and 'arena'"
@@ -162,11 +157,11 @@ def world_from_dict(data: Any, source: str) -> World:
     world = World(width, height, obstacles, None, name)
     if top.get("start") is not None:
         start = _start(source, top["start"])
-        if not start_fits(world, start):
+        if not start_fits(world, start, radius_m):
             raise _fail(
                 source,
                 "start",
-                f"the robot (radius {ROBOT_RADIUS_M} m) at ({start.x_m:g}, {start.y_m:g}) overlaps an obstacle or a wall",
+                f"the robot (radius {radius_m:g} m) at ({start.x_m:g}, {start.y_m:g}) overlaps an obstacle or a wall",
                 "move the start to free space or remove it",
             )
         world = world.with_start(start)
@@ -290,13 +285,13 @@ def save_world(world: World, path: str | os.PathLike[str]) -> None:
 # ---------------------------------------------------------------- file -> World
 
 
-def load_world(path: str | os.PathLike[str]) -> World:
+def load_world(path: str | os.PathLike[str], radius_m: float = ROBOT_RADIUS_M) -> World:
     """Load a world: a Gazebo SDF for `.world`/`.sdf` files, a version-1 YAML file otherwise."""
     source = str(path)
     if Path(source).suffix.lower() in SDF_SUFFIXES:
         from mazebot.world.sdf import load_sdf
 
-        return load_sdf(path)
+        return load_sdf(path, radius_m)
     text = read_text(source)
     try:
         data = yaml.safe_load(text)
@@ -324,7 +319,7 @@ def load_world(path: str | os.PathLike[str]) -> World:
             f"not a world file (expected a YAML mapping, got {_type_name(data)})",
             "a world file is YAML version 1 or a Gazebo .world file",
         )
-    return world_from_dict(data, source)
+    return world_from_dict(data, source, radius_m)
 
 
 def read_text(source: str) -> str:

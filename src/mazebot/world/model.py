@@ -13,9 +13,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mazebot.msgs import Pose2D
+from mazebot.msgs import Pose2D, wrap_angle
+from mazebot.sections import RobotConfig
 
-ROBOT_RADIUS_M = 0.178
+# The default robot's radius: the config tree's `robot.radius_m` (its one home). Functions of
+# this layer take `radius_m` and default to it; runs pass the configured robot's.
+ROBOT_RADIUS_M = RobotConfig().radius_m
+
+
+def pose_from_deg(x_m: float, y_m: float, yaw_deg: float) -> Pose2D:
+    """The start pose for a yaw in degrees, as `load_world` builds it (yaw wrapped to [-π, π))."""
+    return Pose2D(float(x_m), float(y_m), wrap_angle(math.radians(yaw_deg)))
 
 
 @dataclass(frozen=True, slots=True)

@@ -8,6 +8,8 @@
 - a gap between two obstacles, or an obstacle and a wall, is either closed (touching or
   overlapping; only boxes overlap boxes) or at least 2 × (robot radius + margin) wide, so the
   openings of the maze are corridors the robot fits through;
+- the robot's radius is a parameter (default: the config tree's `robot.radius_m`), so a run
+  with another robot gets mazes checked for that robot;
 - all numbers are rounded to 3 decimals before the checks, so the world saved to a file is the
   world that was checked; the only randomness is `numpy.random.default_rng(seed)`, so a seed gives
   the same maze on every machine.
@@ -25,14 +27,22 @@ from mazebot.world.cspace import (
     CELL_M,
     CLEARANCE_M,
     CSpaceRaster,
+    clearance_for,
     clearance_raster,
     label_free,
     unreachable_free_cells,
     wall_clearance,
 )
 from mazebot.world.footprint import FOOTPRINT_TOL_M, arena_overflow_m, obstacle_bounds, start_fits
-from mazebot.world.io import pose_from_deg
-from mazebot.world.model import Box, Cylinder, Obstacle, World, obstacle_distances
+from mazebot.world.model import (
+    ROBOT_RADIUS_M,
+    Box,
+    Cylinder,
+    Obstacle,
+    World,
+    obstacle_distances,
+    pose_from_deg,
+)
 
 ARENA_M = 4.87
 BOX_COUNT = (4, 12)
@@ -40,7 +50,7 @@ CYLINDER_COUNT = (0, 5)
 BOX_LENGTH_M = (0.3, 2.0)
 BOX_WIDTH_M = (0.15, 0.6)
 CYLINDER_RADIUS_M = (0.1, 0.3)
-CORRIDOR_M = 2.0 * CLEARANCE_M  # narrowest gap left open between two obstacles or a wall
+CORRIDOR_M = 2.0 * CLEARANCE_M  # narrowest gap left open (default robot; 2 × clearance_for(r))
 TOUCH_M = 0.002  # gaps up to this count as touching (rounding to 1 mm)
 MIN_FREE_FRACTION = 0.3  # share of the arena's cells where the robot must still fit
 START_CLEARANCE_M = 0.30  # room to turn at the start
@@ -58,12 +68,13 @@ class _Spec:
     half_b_m: float  # box: half width; cylinder: radius
 
 
-def random_world(seed: int, name: str | None = None) -> World:
-    """A contest maze drawn from `numpy.random.default_rng(seed)`; see the module guarantees."""
+def random_world(seed: int, name: str | None = None, *, radius_m: float = ROBOT_RADIUS_M) -> World:
+    """A contest maze drawn from `numpy.random.default_rng(seed)` for a robot disc of
+    `radius_m`; see the module guarantees."""
     rng = np.random.default_rng(seed)
     label = name if name is not None else f"random-{seed}"
     for _ in range(_MAZES):
-        world = _try_maze(rng, label)
+        world = _try_maze(rng, label, radius_m)
         if world is not None:
             return world
     raise RuntimeError(
@@ -94,17 +105,18 @@ def _draw_specs(rng: np.random.Generator) -> list[_Spec]:
     return specs
 
 
-def _try_maze(rng: np.random.Generator, name: str) -> World | None:
+def _try_maze(rng: np.random.Generator, name: str, radius_m: float) -> World | None:
+    clearance_m = clearance_for(radius_m)
     raster = wall_clearance(ARENA_M, ARENA_M, CELL_M)
     min_free = MIN_FREE_FRACTION * raster.clearance_m.size
     placed: list[Obstacle] = []
     for spec in _draw_specs(rng):
         for _ in range(_ATTEMPTS):
             ob = _propose(rng, spec, raster)
-            if ob is None or not _gaps_ok(ob, placed):
+            if ob is None or not _gaps_ok(ob, placed, 2.0 * clearance_m):
                 continue
             updated = _add(raster, ob)
-            free = updated.free(CLEARANCE_M)
+            free = updated.free(clearance_m)
             if free.sum() < min_free or label_free(free)[1] != 1:
                 continue
             raster = updated
@@ -112,11 +124,13 @@ def _try_maze(rng: np.random.Generator, name: str) -> World | None:
             break
     if sum(isinstance(o, Box) for o in placed) < BOX_COUNT[0]:
         return None
-    start = _pick_start(rng, raster)
+    start = _pick_start(rng, raster, None, max(START_CLEARANCE_M, clearance_m))
     if start is None:
         return None
     world = World(ARENA_M, ARENA_M, tuple(placed), start, name)
-    if not start_fits(world, start) or unreachable_free_cells(world, start) != 0:
+    if not start_fits(world, start, radius_m):
+        return None
+    if unreachable_free_cells(world, start, radius_m=radius_m) != 0:
         return None
     return world
 
@@ -221,7 +235,7 @@ def _boundary_points(ob: Obstacle, step_m: float = 0.02) -> tuple[np.ndarray, np
     return np.concatenate(xs), np.concatenate(ys)
 
 
-def _gaps_ok(ob: Obstacle, placed: list[Obstacle]) -> bool:
+def _gaps_ok(ob: Obstacle, placed: list[Obstacle], corridor_m: float) -> bool:
     """Every gap to a wall or an obstacle is either closed or a robot-wide corridor.
 
     Only boxes may overlap boxes (compound walls), and never swallow each other's centres.
@@ -230,7 +244,7 @@ def _gaps_ok(ob: Obstacle, placed: list[Obstacle]) -> bool:
     walls = (px, ARENA_M - px, py, ARENA_M - py)
     for d in walls:
         g = float(d.min())
-        if TOUCH_M < g < CORRIDOR_M:
+        if TOUCH_M < g < corridor_m:
             return False
     if not placed:
         return True
@@ -239,7 +253,7 @@ def _gaps_ok(ob: Obstacle, placed: list[Obstacle]) -> bool:
         World(ARENA_M, ARENA_M, tuple(placed)), np.array([ob.x_m]), np.array([ob.y_m])
     )[:, 0]
     for other, g, dc in zip(placed, gaps, centre, strict=True):
-        if TOUCH_M < g < CORRIDOR_M:
+        if TOUCH_M < g < corridor_m:
             return False
         if g <= TOUCH_M:
             if not (isinstance(ob, Box) and isinstance(other, Box)) and g < -TOUCH_M:
@@ -273,21 +287,23 @@ def _add(raster: CSpaceRaster, ob: Obstacle) -> CSpaceRaster:
     return CSpaceRaster(raster.cell_m, raster.xs_m, raster.ys_m, clearance)
 
 
-def random_start(world: World, rng: np.random.Generator) -> Pose2D | None:
+def random_start(
+    world: World, rng: np.random.Generator, radius_m: float = ROBOT_RADIUS_M
+) -> Pose2D | None:
     """A random collision-free start for any world, in its largest free region; None if no room.
 
     Drawn like the generator's starts: a cell with `START_CLEARANCE_M` of room (or, when a world
     has none, the robot disc plus margin), a jitter within the cell, a random heading.
     """
     raster = clearance_raster(world)
-    for clearance in (START_CLEARANCE_M, CLEARANCE_M):
+    for clearance in (max(START_CLEARANCE_M, clearance_for(radius_m)), clearance_for(radius_m)):
         labels, n = label_free(raster.free(clearance))
         if n == 0:
             continue
         sizes = np.bincount(labels.ravel())[1:]
         region = labels == int(np.argmax(sizes)) + 1
         start = _pick_start(rng, raster, region, clearance)
-        if start is not None and start_fits(world, start):
+        if start is not None and start_fits(world, start, radius_m):
             return start
     return None
 

@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from mazebot.errors import WorldError
-from mazebot.world.model import World
+from mazebot.world.model import ROBOT_RADIUS_M, World
 from mazebot.world.sdf_arena import Footprint, build_world
 
 ROBOT_MODEL = re.compile(r"mobile_base|turtlebot|kobuki", re.IGNORECASE)
@@ -241,7 +241,7 @@ def _truthy(el: ET.Element | None) -> bool:
     return el is not None and (el.text or "").strip().lower() in ("1", "true")
 
 
-def parse_sdf(text: bytes | str, source: str) -> World:
+def parse_sdf(text: bytes | str, source: str, radius_m: float = ROBOT_RADIUS_M) -> World:
     """Build a `World` from SDF text; `source` names the file in error messages."""
     try:
         root = ET.fromstring(text)
@@ -288,10 +288,11 @@ def parse_sdf(text: bytes | str, source: str) -> World:
         source,
         Path(source).stem or "gazebo-world",
         reader.skipped_includes,
+        radius_m,
     )
 
 
-def load_sdf(path: str | os.PathLike[str]) -> World:
+def load_sdf(path: str | os.PathLike[str], radius_m: float = ROBOT_RADIUS_M) -> World:
     """Load a Gazebo `.world` (SDF) file as a `World`; see the module guarantees."""
     source = str(path)
     try:
@@ -300,4 +301,4 @@ def load_sdf(path: str | os.PathLike[str]) -> World:
         raise WorldError(
             f"{source}: (file): cannot read the file ({err.strerror or err}); give the path of a readable Gazebo .world file"
         ) from None
-    return parse_sdf(data, source)
+    return parse_sdf(data, source, radius_m)

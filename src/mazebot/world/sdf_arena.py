@@ -21,8 +21,7 @@ from dataclasses import dataclass
 from mazebot.errors import WorldError
 from mazebot.msgs import Pose2D
 from mazebot.world.footprint import inside_arena, start_fits
-from mazebot.world.io import pose_from_deg
-from mazebot.world.model import Box, Cylinder, Obstacle, World
+from mazebot.world.model import ROBOT_RADIUS_M, Box, Cylinder, Obstacle, World, pose_from_deg
 
 WALL_MIN_LENGTH_M = 1.0
 WALL_MIN_ASPECT = 4.0
@@ -282,6 +281,7 @@ def build_world(
     source: str,
     name: str,
     skipped_includes: int = 0,
+    radius_m: float = ROBOT_RADIUS_M,
 ) -> World:
     """The arena, obstacles and start pose of a Gazebo world's static footprints (see module)."""
     theta, x0, y0, x1, y1 = _arena(fps, source, skipped_includes)
@@ -306,6 +306,6 @@ def build_world(
         start: Pose2D = pose_from_deg(
             round(x, 4), round(y, 4), round(math.degrees(robot[2] - theta), 3)
         )
-        if 0 < start.x_m < w and 0 < start.y_m < h and start_fits(world, start):
+        if 0 < start.x_m < w and 0 < start.y_m < h and start_fits(world, start, radius_m):
             world = world.with_start(start)
     return world
