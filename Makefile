@@ -53,6 +53,7 @@ run: setup
 lint: setup
 	$(BIN)/ruff check src tests benchmarks
 	$(BIN)/ruff format --check src tests benchmarks
+	$(BIN)/lint-imports
 
 test: setup system-deps lint
 	MAZEBOT_APT_LOG=$(abspath $(APT_LOG)) $(BIN)/python -m pytest -q -p no:cacheprovider

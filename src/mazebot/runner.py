@@ -237,4 +237,16 @@ def run_episode(
                     time.sleep(lag)
     except KeyboardInterrupt:
         reason = "interrupted"
+    except SystemError as err:  # Ctrl-C inside a compiled kernel arrives wrapped
+        if not _caused_by_interrupt(err):
+            raise
+        reason = "interrupted"
     return ep.finish(time.perf_counter() - t0, reason)
+
+
+def _caused_by_interrupt(err: BaseException | None) -> bool:
+    while err is not None:
+        if isinstance(err, KeyboardInterrupt):
+            return True
+        err = err.__cause__ or err.__context__
+    return False

@@ -11,8 +11,8 @@ import math
 
 import numpy as np
 
-from mazebot.config import LaserConfig
 from mazebot.msgs import LaserScan, Pose2D
+from mazebot.sections import LaserConfig
 from mazebot.sim.geometry import WorldGeometry
 
 

@@ -14,7 +14,7 @@ import math
 
 import numba
 
-from mazebot.config import OdometryConfig
+from mazebot.sections import OdometryConfig
 
 
 @numba.njit(cache=True)
