@@ -39,11 +39,11 @@ from mazebot.config import MazebotConfig
 from mazebot.errors import ConfigError, WorldError
 from mazebot.eval.measures import coverage, map_measures
 from mazebot.eval.truth import GroundTruth
-from mazebot.explore.base import Observation
 from mazebot.gym.config import GymConfig, gym_config, run_config
 from mazebot.gym.observe import Observer, action_space, action_twist
-from mazebot.mapping.base import Mapper, make_mapper
-from mazebot.msgs import BumperEvent, LaserScan, Pose2D, Twist
+from mazebot.mapping.base import Mapper
+from mazebot.msgs import BumperEvent, LaserScan, Observation, Pose2D, Twist
+from mazebot.plugins import check_mapper, governor_sections, make_mapper, simulator_sections
 from mazebot.safety import Governor
 from mazebot.sim.simulator import SimStep, Simulator
 from mazebot.world.model import World
@@ -68,7 +68,7 @@ class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self.render_mode = render_mode
         self.config = run_config(config)
         self.opts: GymConfig = gym_config(options, "mazebot.gym")
-        make_mapper(self.opts.mapper, self.config, np.random.default_rng(0))  # name check
+        check_mapper(self.opts.mapper, "mapper")
         self._world = self._load(self.opts.world, "world") if self.opts.world else None
         self.action_space = action_space(self.config)
         self._observe = Observer(self.config, self.opts)
@@ -79,14 +79,13 @@ class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self.sim: Simulator | None = None
 
     # -- episode set-up ----------------------------------------------------------------------
-    @staticmethod
-    def _load(world: Any, key: str) -> World:
+    def _load(self, world: Any, key: str) -> World:
         if isinstance(world, World):
             return world
         if isinstance(world, str | Path):
             from mazebot.world.io import load_world
 
-            return load_world(world)
+            return load_world(world, self.config.robot.radius_m)
         raise WorldError(f"{key}: expected a World or a world file path, got {type(world)}")
 
     def _episode_world(self, options: dict[str, Any] | None) -> World:
@@ -104,11 +103,11 @@ class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         else:
             from mazebot.world.random_maze import random_world
 
-            world = random_world(int(rng.integers(2**31)))
+            world = random_world(int(rng.integers(2**31)), radius_m=self.config.robot.radius_m)
         if world.start is None:
             from mazebot.world.random_maze import random_start
 
-            start = random_start(world, rng)
+            start = random_start(world, rng, self.config.robot.radius_m)
             if start is None:
                 raise WorldError(f"{world.name}: no free place for the robot; add 'start:' to it")
             world = world.with_start(start)
@@ -123,11 +122,13 @@ class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self.world = world
         assert world.start is not None
         self.start = world.start
-        self.sim = Simulator(world, self.config, np.random.default_rng(sim_seed))
+        self.sim = Simulator(
+            world, simulator_sections(self.config), np.random.default_rng(sim_seed)
+        )
         self.mapper: Mapper = make_mapper(
             self.opts.mapper, self.config, np.random.default_rng(map_seed)
         )
-        self.governor = Governor(self.config) if self.opts.governor else None
+        self.governor = Governor(governor_sections(self.config)) if self.opts.governor else None
         self.truth = GroundTruth(world, self.start)
         self.explorable_m2 = self.truth.n_explorable * self.truth.res**2
         self.collisions = 0
