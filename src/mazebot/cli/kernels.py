@@ -45,7 +45,7 @@ def kernels_cold() -> bool:
 
 def warm_up(seed: int = 1) -> float:
     """Compile the kernels through short runs of `mazebot run`; returns the wall time (s)."""
-    from mazebot.explore.base import strategy_names
+    from mazebot.plugins import strategy_names
 
     t0 = time.perf_counter()
     runs = [["--time", "30"]]  # the default strategy and mapper (SLAM)

@@ -6,5 +6,5 @@
   particles, ray casting, the scan matcher;
 * `offline.run_log` — a whole recorded log → a pose per scan + the best particle's map;
 * `relations` — the relative-pose error of Kümmerle et al. 2009;
-* `mapper` — the live `slam` mapper (Mapper protocol), registered with `register_mapper`.
+* `mapper` — the live `slam` mapper (Mapper protocol), listed in `mazebot.plugins`.
 """
