@@ -22,9 +22,9 @@ app = typer.Typer(
 
 
 def _register() -> None:
-    from mazebot.cli import monitor, ros, run, slam, world
+    from mazebot.cli import bench, monitor, ros, run, slam, world
 
-    for mod in (run, world, slam, monitor, ros):
+    for mod in (run, bench, world, slam, monitor, ros):
         mod.register(app)
 
 

@@ -12,7 +12,6 @@ import secrets
 from pathlib import Path
 from typing import Annotated, Any
 
-import numpy as np
 import typer
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
@@ -22,7 +21,7 @@ from mazebot.errors import ConfigError
 from mazebot.msgs import Pose2D
 from mazebot.plugins import DEFAULT_MAPPER, DEFAULT_STRATEGY, check_mapper, check_strategy
 from mazebot.runner import Episode, RunSpec, run_episode
-from mazebot.world.model import ROBOT_RADIUS_M, World
+from mazebot.world.resolve import resolve_world as resolve_world
 
 console = Console()
 
@@ -40,39 +39,6 @@ def parse_start(text: str | None) -> Pose2D | None:
             f"--start: expected 'x,y,yaw_deg' in metres and degrees, got '{text}'"
         ) from None
     return pose_from_deg(x, y, yaw)
-
-
-def resolve_world(
-    world_path: Path | None,
-    seed: int,
-    start: Pose2D | None = None,
-    radius_m: float = ROBOT_RADIUS_M,
-) -> World:
-    """The world to run: a file (its start, or a seeded random start) or a seeded random maze,
-    checked for a robot of `radius_m` (the config's `robot.radius_m`)."""
-    from mazebot.errors import WorldError
-    from mazebot.world.io import load_world
-    from mazebot.world.random_maze import random_start, random_world
-
-    if world_path is None:
-        world = random_world(seed, radius_m=radius_m)
-    else:
-        world = load_world(world_path, radius_m)
-    if start is not None:
-        from mazebot.world.footprint import start_fits
-
-        if not start_fits(world, start, radius_m):
-            raise WorldError(
-                f"--start: the robot (radius {radius_m:g} m) at ({start.x_m}, {start.y_m}) "
-                f"overlaps an obstacle or a wall of {world.name}; pick a free place"
-            )
-        return world.with_start(start)
-    if world.start is None:
-        start = random_start(world, np.random.default_rng(seed), radius_m)
-        if start is None:
-            raise WorldError(f"{world_path}: no free place for the robot; add 'start:' to it")
-        world = world.with_start(start)
-    return world
 
 
 def check_names(strategy: str | None, mapper: str | None) -> tuple[str, str]:

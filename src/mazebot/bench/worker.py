@@ -1,0 +1,102 @@
+"""Execute one job and return its row: the function the local pool and Ray both run.
+
+`run_job` never raises for a run that fails: the row says `status: failed` with a one-line
+reason, and the sweep goes on. Rows hold no per-tick data: the final measures of `run.json`,
+the end reason, robot and wall time, and coverage every `SERIES_DT_S` of robot time (for the
+coverage bands). Everything in a row except `TIMING_FIELDS` is a function of the job alone:
+identical jobs give identical rows on any backend. `--keep` adds the run's outputs on disk.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import time
+from pathlib import Path
+from typing import Any
+
+from mazebot.bench.job import Job
+
+SERIES_DT_S = 5.0
+TIMING_FIELDS = ("wall_s", "host", "pid")
+KEEP_CHOICES = ("none", "telemetry", "maps", "all")
+
+
+def _base(job: Job) -> dict[str, Any]:
+    return {
+        "key": job.key,
+        "world": job.world.name,
+        "world_class": job.world.world_class,
+        "seed": job.seed,
+        "strategy": job.strategy,
+        "mapper": job.mapper,
+        "time_s": job.time_s,
+        "config_hash": job.config_hash,
+    }
+
+
+def _one_line(err: BaseException) -> str:
+    text = " ".join(str(err).split()) or "(no message)"
+    return f"{type(err).__name__}: {text}"[:500]
+
+
+def failed_row(
+    job: Job, reason: str, wall_s: float = 0.0, status: str = "failed"
+) -> dict[str, Any]:
+    """A run that did not finish: `failed` (recorded) or `interrupted` (not recorded: rerun)."""
+    return {**_base(job), "status": status, "error": reason, "wall_s": round(wall_s, 3),
+            "host": platform.node(), "pid": os.getpid()}  # fmt: skip
+
+
+def _coverage_series(series: list[dict[str, float]]) -> list[float]:
+    out: list[float] = []
+    next_t = 0.0
+    for s in series:
+        if s["t_s"] + 1e-9 >= next_t:
+            out.append(round(float(s["coverage"]), 4))
+            next_t += SERIES_DT_S
+    return out
+
+
+def run_job(job: Job, keep: str = "none", keep_dir: str | None = None) -> dict[str, Any]:
+    """One full run of `job` through the runner's public API; its row (never raises)."""
+    t0 = time.perf_counter()
+    try:
+        from mazebot.config import config_from_dict
+        from mazebot.runner import RunSpec, run_episode
+
+        config = config_from_dict(job.config, "job config")  # time limit included
+        world = job.world.resolve(job.seed, config.robot.radius_m)
+        spec = RunSpec(world, config, job.strategy, job.mapper, job.seed)
+        out = Path(keep_dir) / job.slug if keep_dir is not None and keep != "none" else None
+        sinks: list[Any] = []
+        if out is not None and keep in ("telemetry", "all"):
+            from mazebot.record.telemetry import TelemetryRecorder
+
+            out.mkdir(parents=True, exist_ok=True)
+            meta = {"seed": job.seed, "world": world.name, "mapper": job.mapper, "key": job.key}
+            sinks.append(TelemetryRecorder(out, meta=meta))
+        result = run_episode(spec, sinks=sinks)
+        for sink in sinks:
+            sink.close()
+        if result.end_reason == "interrupted":
+            return failed_row(job, "interrupted", time.perf_counter() - t0, "interrupted")
+        if out is not None and keep in ("maps", "all"):
+            from mazebot.record.run_output import write_run
+
+            write_run(result, out, extra={"key": job.key})
+    except Exception as err:  # a failing run is a row, not the end of the sweep
+        return failed_row(job, _one_line(err), time.perf_counter() - t0)
+    return {
+        **_base(job),
+        "status": "ok",
+        "error": None,
+        "end_reason": result.end_reason,
+        "robot_time_s": round(result.robot_time_s, 3),
+        **result.measures,
+        "coverage_series": _coverage_series(result.series),
+        "series_dt_s": SERIES_DT_S,
+        "wall_s": round(time.perf_counter() - t0, 3),
+        "host": platform.node(),
+        "pid": os.getpid(),
+    }
