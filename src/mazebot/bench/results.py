@@ -67,3 +67,14 @@ class ResultsFile:
                 os.fsync(dfd)
             finally:
                 os.close(dfd)
+
+
+TIMING_FIELDS = ("wall_s", "host", "pid")  # where and how fast: not part of a run's result
+
+
+def comparable_rows(path: Path) -> dict[str, dict[str, Any]]:
+    """The rows of a results file by key, without `TIMING_FIELDS`: equal for equal jobs."""
+    return {
+        k: {f: v for f, v in r.items() if f not in TIMING_FIELDS}
+        for k, r in ResultsFile(path).load().items()
+    }

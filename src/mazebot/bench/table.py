@@ -4,7 +4,8 @@ Pure functions of the rows (order does not matter: an interrupted-and-resumed sw
 same table as an uninterrupted one). Medians are the mean of the two middle values for even
 counts (as `statistics.median`); quantiles interpolate linearly; a t95 that was not reached
 counts as infinite ("—"), so a median is "—" when fewer than half the runs reached 95 %.
-t95 / bound appears when the rows carry the physical lower bound (`bound_s`).
+t95 / bound appears when the rows carry the physical lower bound (`bound_s`). The Markdown
+table holds no wall times (it depends on the rows' results only); the CSV adds them.
 """
 
 from __future__ import annotations
@@ -88,7 +89,7 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
     if bound:
         head.append("t95 / bound median / worst")
     head += ["collisions median / worst", "violations total", "penetration max m",
-             "longest stuck s median / worst", "time stuck s median / worst", "wall s median"]  # fmt: skip
+             "longest stuck s median / worst", "time stuck s median / worst"]  # fmt: skip
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for (wc, s, m), rs in groups.items():
         g = summarize(rs)
@@ -111,7 +112,6 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
                 str(g["violations_total"]), f"{g['penetration_max_m']:.3f}",
                 f"{g['longest_stuck_s_median']:.1f} / {g['longest_stuck_s_max']:.1f}",
                 f"{g['stuck_s_median']:.1f} / {g['stuck_s_max']:.1f}",
-                f"{g['wall_s_median']:.1f}",
             ]  # fmt: skip
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"

@@ -16,9 +16,9 @@ from pathlib import Path
 from typing import Any
 
 from mazebot.bench.job import Job
+from mazebot.bench.results import TIMING_FIELDS as TIMING_FIELDS
 
 SERIES_DT_S = 5.0
-TIMING_FIELDS = ("wall_s", "host", "pid")
 KEEP_CHOICES = ("none", "telemetry", "maps", "all")
 
 

@@ -1,0 +1,70 @@
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+from mazebot.bench.local import LocalPool
+from mazebot.bench.suite import build_suite
+from mazebot.bench.worker import TIMING_FIELDS, run_job
+from mazebot.config import MazebotConfig
+from mazebot.runner import RunSpec, run_episode
+from mazebot.world.io import save_world
+from mazebot.world.random_maze import random_world
+
+
+def _jobs(tmp_path: Path, worlds: list[str], time_s: float = 3.0):  # type: ignore[no-untyped-def]
+    data = {"worlds": worlds, "strategies": ["wander"], "mappers": ["odom"], "time": time_s}
+    return build_suite(data, "t", tmp_path, MazebotConfig()).jobs()
+
+
+def _strip(row: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in row.items() if k not in TIMING_FIELDS}
+
+
+def test_a_row_holds_the_runs_measures_and_no_per_tick_data(tmp_path: Path) -> None:
+    (job,) = _jobs(tmp_path, ["random:2"], 12.0)
+    row = run_job(job)
+    assert row["status"] == "ok" and row["error"] is None and row["end_reason"] == "time"
+    ref = run_episode(RunSpec(job.world.resolve(2), MazebotConfig(), "wander", "odom", 2, 12.0))
+    for k, v in ref.measures.items():
+        assert row[k] == v, k
+    assert row["robot_time_s"] == 12.0 and row["seed"] == 2 and row["world"] == "random-2"
+    assert len(row["coverage_series"]) == 3  # t = 0, 5, 10 s
+    assert row["coverage_series"][-1] <= row["coverage"] + 1e-4
+    assert _strip(run_job(job)) == _strip(row)  # identical job, identical row
+    assert not any(tmp_path.iterdir())  # nothing written without --keep
+
+
+def test_keep_maps_writes_the_run_directory(tmp_path: Path) -> None:
+    (job,) = _jobs(tmp_path, ["random:2"])
+    run_job(job, "maps", str(tmp_path / "kept"))
+    d = tmp_path / "kept" / job.slug
+    assert (d / "summary.png").is_file() and (d / "run.json").is_file()
+    assert not (d / "telemetry.jsonl").exists()
+
+
+def test_a_run_that_raises_is_a_failed_row(tmp_path: Path) -> None:
+    save_world(random_world(1), tmp_path / "gone.yaml")
+    (job,) = _jobs(tmp_path, ["gone.yaml"])
+    (tmp_path / "gone.yaml").unlink()  # vanishes between validation and the run
+    row = run_job(job)
+    assert row["status"] == "failed"
+    assert row["error"].startswith("WorldError: ") and "gone.yaml" in row["error"]
+    assert "\n" not in row["error"] and "coverage" not in row
+
+
+def test_local_pool_rows_equal_in_process_rows(tmp_path: Path) -> None:
+    save_world(random_world(1), tmp_path / "gone.yaml")
+    jobs = _jobs(tmp_path, ["random:1-2", "gone.yaml"])
+    (tmp_path / "gone.yaml").unlink()
+    pool = LocalPool(2)
+    try:
+        rows = {r["key"]: r for r in pool.run(jobs)}
+    finally:
+        pool.close()
+    assert set(rows) == {j.key for j in jobs}
+    assert {r["pid"] for r in rows.values()}.isdisjoint({os.getpid()})
+    for j in jobs:
+        assert _strip(rows[j.key]) == _strip(run_job(j))
+    assert sum(r["status"] == "failed" for r in rows.values()) == 1
