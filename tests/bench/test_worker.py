@@ -26,7 +26,9 @@ def test_a_row_holds_the_runs_measures_and_no_per_tick_data(tmp_path: Path) -> N
     (job,) = _jobs(tmp_path, ["random:2"], 12.0)
     row = run_job(job)
     assert row["status"] == "ok" and row["error"] is None and row["end_reason"] == "time"
-    ref = run_episode(RunSpec(job.world.resolve(2), MazebotConfig(), "wander", "odom", 2, 12.0))
+    ref = run_episode(
+        RunSpec(job.world.resolve(2, 0.178), MazebotConfig(), "wander", "odom", 2, 12.0)
+    )
     for k, v in ref.measures.items():
         assert row[k] == v, k
     assert row["robot_time_s"] == 12.0 and row["seed"] == 2 and row["world"] == "random-2"

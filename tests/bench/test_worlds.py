@@ -9,6 +9,7 @@ from mazebot.bench.worlds import expand_source, parse_seeds
 from mazebot.cli.run import resolve_world
 from mazebot.errors import ConfigError, WorldError
 from mazebot.world.io import save_world, world_to_text
+from mazebot.world.model import ROBOT_RADIUS_M
 from mazebot.world.random_maze import random_world
 
 
@@ -26,7 +27,7 @@ def test_generator_source_gives_the_worlds_mazebot_run_gives(tmp_path: Path) -> 
     assert [r.name for r in refs] == ["random-3", "random-4"]
     assert {r.world_class for r in refs} == {"random"}
     for r in refs:
-        assert world_to_text(r.resolve(r.maze_seed or 0)) == world_to_text(
+        assert world_to_text(r.resolve(r.maze_seed or 0, ROBOT_RADIUS_M)) == world_to_text(
             resolve_world(None, r.maze_seed or 0)
         )
 
@@ -41,7 +42,9 @@ def test_folder_and_file_sources(tmp_path: Path) -> None:
     assert [r.name for r in refs] == ["a", "b"] and {r.world_class for r in refs} == {"mazes"}
     # a world without a start gets the seeded start `mazebot run --world F --seed N` gives
     b = refs[1]
-    assert world_to_text(b.resolve(7)) == world_to_text(resolve_world(d / "b.yaml", 7))
+    assert world_to_text(b.resolve(7, ROBOT_RADIUS_M)) == world_to_text(
+        resolve_world(d / "b.yaml", 7)
+    )
     one = expand_source(str(d / "a.yaml"), Path("/"), "w")
     assert one[0].digest == refs[0].digest
     # editing a file changes its identity (the run key), so its runs are redone
