@@ -183,3 +183,19 @@ def test_render_is_the_dashboards_map_view() -> None:
     plain = gym.make("mazebot/Explore-v0")
     plain.reset(seed=6)
     assert plain.render() is None  # no render_mode, no picture
+
+
+def test_an_episode_is_the_run_of_its_episode_seed() -> None:
+    """reset names the episode seed N; maze, start, first scan: `mazebot run --seed N`'s."""
+    from mazebot.runner import Episode, RunSpec
+    from mazebot.world.resolve import resolve_world
+
+    env = gym.make("mazebot/Explore-v0", nan_range_m=0.0)
+    obs, info = env.reset(seed=21)
+    n = info["episode_seed"]
+    world = resolve_world(None, n)
+    assert env.unwrapped.world == world and info["world"] == world.name
+    first = Episode(RunSpec(world, strategy="wander", mapper="odom", seed=n)).step()
+    assert first.t_s == 0.0
+    ranges = np.nan_to_num(np.asarray(first.scan.ranges, dtype=np.float32), nan=0.0)
+    np.testing.assert_array_equal(obs["scan"], ranges)

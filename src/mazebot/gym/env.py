@@ -5,11 +5,12 @@ through the safety governor (unless ``governor=False``) to the simulated TurtleB
 folds in the new odometry and scan. The pieces are the ones `mazebot run` measures — simulator,
 mapper, governor, ground truth and coverage — driven through their public APIs.
 
-- ``reset(seed=…, options={"world": …})`` draws a new random contest maze and start from the
-  environment's generator (seeded by ``seed``), or uses a world (a `World` or a world file path;
-  a world without a start gets a seeded random start). Every random draw of an episode — maze,
-  start, sensor and odometry noise, SLAM — comes from that generator: the same seed and actions
-  give the same episode.
+- ``reset(seed=…, options={"world": …})`` draws an episode seed N from the environment's
+  generator (seeded by ``seed``) and makes the episode `mazebot run --seed N` would run: the
+  random contest maze N (or the given world: a `World` or a world file path; one without a
+  start gets the seeded start `mazebot run` gives it), and the simulator's and mapper's streams
+  of `brain.seed_streams(N)`. The same seed and actions give the same episode; ``info`` of the
+  reset names ``episode_seed`` and ``world``.
 - Reward per step: ``reward_per_m2`` × the explorable free area newly marked free in the map
   (coverage gained × explorable area: the same truth-checked set as the coverage measure, so
   free cells seen through drift or beyond the walls earn nothing, and cells lost to drift cost)
@@ -35,6 +36,7 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 
+from mazebot.brain import seed_streams
 from mazebot.config import MazebotConfig
 from mazebot.errors import ConfigError, WorldError
 from mazebot.eval.measures import coverage, map_measures
@@ -47,6 +49,7 @@ from mazebot.plugins import check_mapper, governor_sections, make_mapper, simula
 from mazebot.safety import Governor
 from mazebot.sim.simulator import SimStep, Simulator
 from mazebot.world.model import World
+from mazebot.world.resolve import resolve_world, with_seeded_start
 
 RESET_OPTIONS = ("world",)
 
@@ -88,46 +91,35 @@ class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
             return load_world(world, self.config.robot.radius_m)
         raise WorldError(f"{key}: expected a World or a world file path, got {type(world)}")
 
-    def _episode_world(self, options: dict[str, Any] | None) -> World:
-        rng = self.np_random
+    def _episode_world(self, options: dict[str, Any] | None, seed: int) -> World:
+        """The episode's world for the episode seed, as `mazebot run --seed` resolves it."""
         opts = dict(options or {})
         unknown = sorted(set(opts) - set(RESET_OPTIONS))
         if unknown:
             raise ConfigError(
                 f"reset options: unknown key '{unknown[0]}'; allowed: {', '.join(RESET_OPTIONS)}"
             )
-        if opts.get("world") is not None:
-            world = self._load(opts["world"], "options.world")
-        elif self._world is not None:
-            world = self._world
-        else:
-            from mazebot.world.random_maze import random_world
-
-            world = random_world(int(rng.integers(2**31)), radius_m=self.config.robot.radius_m)
-        if world.start is None:
-            from mazebot.world.random_maze import random_start
-
-            start = random_start(world, rng, self.config.robot.radius_m)
-            if start is None:
-                raise WorldError(f"{world.name}: no free place for the robot; add 'start:' to it")
-            world = world.with_start(start)
-        return world
+        radius = self.config.robot.radius_m
+        world = opts.get("world")
+        if world is None and self._world is None:
+            return resolve_world(None, seed, radius_m=radius)  # a random contest maze
+        world = self._load(world, "options.world") if world is not None else self._world
+        return with_seeded_start(world, seed, radius)
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         super().reset(seed=seed)
-        world = self._episode_world(options)
-        sim_seed, map_seed = np.random.SeedSequence(int(self.np_random.integers(2**63))).spawn(2)
+        # one episode seed from the environment's generator; the episode is then the run
+        # `mazebot run --seed <episode_seed>` would make: maze, start, sensor and mapper noise
+        self.episode_seed = int(self.np_random.integers(2**31))
+        world = self._episode_world(options, self.episode_seed)
+        streams = seed_streams(self.episode_seed)
         self.world = world
         assert world.start is not None
         self.start = world.start
-        self.sim = Simulator(
-            world, simulator_sections(self.config), np.random.default_rng(sim_seed)
-        )
-        self.mapper: Mapper = make_mapper(
-            self.opts.mapper, self.config, np.random.default_rng(map_seed)
-        )
+        self.sim = Simulator(world, simulator_sections(self.config), streams.sim)
+        self.mapper: Mapper = make_mapper(self.opts.mapper, self.config, streams.mapper)
         self.governor = Governor(governor_sections(self.config)) if self.opts.governor else None
         self.truth = GroundTruth(world, self.start)
         self.explorable_m2 = self.truth.n_explorable * self.truth.res**2
@@ -143,7 +135,9 @@ class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self.coverage = self._coverage()
         self._cmd = Twist()
         self._view = None
-        return self._obs(), self._info("reset", "", False)
+        info = self._info("reset", "", False)
+        info.update(episode_seed=self.episode_seed, world=world.name)
+        return self._obs(), info
 
     # -- one tick ----------------------------------------------------------------------------
     def _sense(self, st: SimStep) -> None:
