@@ -21,7 +21,7 @@ setup: $(STAMP)
 
 # Debian packages for the real-component tests: headless Chromium (dashboard, via Playwright)
 # and ROS 1 (roscore, rospy and the message packages the nodes speak). One list: add packages here.
-DEBS := chromium fonts-dejavu-core ros-core python3-rospy python3-sensor-msgs python3-nav-msgs python3-geometry-msgs
+DEBS := chromium fonts-dejavu-core ros-core python3-rospy python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-tf2-ros python3-tf2-msgs python3-visualization-msgs python3-std-srvs rviz xvfb
 
 # Installed on EVERY `make test`, not only when something is missing: apt-get install is
 # idempotent, so the real install branch runs each time (as root directly, through sudo

@@ -71,3 +71,41 @@ def test_grid_roundtrip_is_row_major_from_the_lowest_row() -> None:
 def test_twist_roundtrip() -> None:
     m = roundtrip(convert.twist_to_ros(Twist(0.1, math.pi / 6), RosTwist))
     assert convert.twist_from_ros(m) == Twist(pytest.approx(0.1), pytest.approx(math.pi / 6))
+
+
+def test_map_to_odom_places_the_base_at_the_estimate() -> None:
+    est, odom = Pose2D(1.0, 2.0, 0.5), Pose2D(-0.3, 0.4, -1.2)
+    m2o = convert.map_to_odom(est, odom)
+    got = m2o.compose(odom)
+    assert (got.x_m, got.y_m, got.yaw_rad) == pytest.approx((1.0, 2.0, 0.5))
+
+
+def test_transform_round_trip_through_the_wire() -> None:
+    from geometry_msgs.msg import TransformStamped
+
+    t = convert.transform_to_ros(
+        TransformStamped, rospy.Time(5, 0), "base_link", "laser", Pose2D(0.1, -0.02, 0.3), 0.2
+    )
+    back = roundtrip(t)
+    assert (back.header.frame_id, back.child_frame_id) == ("base_link", "laser")
+    assert back.transform.translation.z == pytest.approx(0.2)
+    p = convert.pose_from_transform(back.transform)
+    assert (p.x_m, p.y_m, p.yaw_rad) == pytest.approx((0.1, -0.02, 0.3))
+
+
+def test_a_yawed_mount_turns_the_beams() -> None:
+    scan = LaserScan(0.0, -1.0, 1.0, 0.5, 0.1, 10.0, np.ones(5))
+    turned = convert.rotate_scan(scan, 0.25)
+    assert turned.angles_rad == pytest.approx(scan.angles_rad + 0.25)
+    assert convert.rotate_scan(scan, 0.0) is scan
+
+
+def test_hokuyo_scans_with_inf_and_nan_become_no_returns() -> None:
+    m = RosScan()
+    m.header.frame_id = "laser"
+    m.angle_min, m.angle_max, m.angle_increment = -math.pi / 2, math.pi / 2, math.pi / 179
+    m.range_min, m.range_max = 0.1, 30.0
+    m.ranges = [2.0] * 170 + [math.inf] * 5 + [math.nan] * 5
+    s = convert.laserscan_from_ros(roundtrip(m))
+    assert len(s.ranges) == 180 and np.isnan(s.ranges[170:]).all()
+    assert s.angles_rad[-1] == pytest.approx(math.pi / 2)

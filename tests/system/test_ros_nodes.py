@@ -6,12 +6,9 @@ A probe node (a third process) listens on the TurtleBot 2 topics and reports wha
 from __future__ import annotations
 
 import json
-import os
-import socket
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path
 
 import pytest
@@ -47,33 +44,6 @@ PROBE = textwrap.dedent(
     print(json.dumps(seen))
     """
 )
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-@pytest.fixture()
-def roscore(tmp_path: Path):
-    port = free_port()
-    env = {**os.environ, "ROS_MASTER_URI": f"http://127.0.0.1:{port}", "ROS_HOME": str(tmp_path),
-           "ROS_IP": "127.0.0.1", "PYTHONUNBUFFERED": "1"}  # fmt: skip
-    core = subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True)  # fmt: skip
-    deadline = time.time() + 30
-    while time.time() < deadline:
-        with socket.socket() as s:
-            if s.connect_ex(("127.0.0.1", port)) == 0:
-                break
-        time.sleep(0.2)
-    else:
-        core.kill()
-        pytest.fail("roscore did not start")
-    yield env
-    core.terminate()
-    core.wait(timeout=20)
 
 
 @pytest.mark.timeout(180)

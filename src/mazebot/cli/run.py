@@ -151,6 +151,9 @@ def register(app: typer.Typer) -> None:
         port: Annotated[int, typer.Option(help="dashboard port")] = 8765,
         speed: Annotated[str, typer.Option(help="pace factor with --live: 1, 4, ... or max")] = "1",
         quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
+        bag: Annotated[
+            Path | None, typer.Option(help="also write the run as a ROS 1 bag to this file")
+        ] = None,
     ) -> None:
         """Explore a maze in the simulator and write the map and the measures."""
         spec = build_spec(world, seed, strategy, mapper, time, config, start)
@@ -160,6 +163,10 @@ def register(app: typer.Typer) -> None:
         if live:
             pace = parse_speed(speed)
         sinks.extend(make_sinks(spec, out_dir, live, host, port))
+        if bag is not None:
+            from mazebot.record.run_bag import BagRecorder
+
+            sinks.append(BagRecorder(bag, spec.config.laser.mount_x_m))
         console.print(f"seed {spec.seed}, world {spec.world.name}, output {out_dir}")
         if not quiet:
             from mazebot.cli.kernels import COMPILE_NOTE, kernels_cold

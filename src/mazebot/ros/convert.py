@@ -8,6 +8,7 @@ Stamps become float seconds; planar poses take the yaw of the quaternion.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -110,3 +111,33 @@ def grid_from_ros(msg: Any) -> OccupancyGrid:
         float(msg.info.resolution), float(msg.info.origin.position.x),
         float(msg.info.origin.position.y), data,
     )  # fmt: skip
+
+
+# -- tf ----------------------------------------------------------------------------------------
+def map_to_odom(pose_map: Pose2D, pose_odom: Pose2D) -> Pose2D:
+    """The `map → odom` transform that places the base at `pose_map`: pose_map ⊕ pose_odom⁻¹."""
+    return pose_map.compose(pose_odom.inverse())
+
+
+def pose_from_transform(t: Any) -> Pose2D:
+    """The planar part of a geometry_msgs/Transform (translation x, y and the yaw)."""
+    return Pose2D(float(t.translation.x), float(t.translation.y), yaw_from_quaternion(t.rotation))
+
+
+def transform_to_ros(
+    cls: type, stamp: Any, parent: str, child: str, pose: Pose2D, z_m: float = 0.0
+) -> Any:
+    """A geometry_msgs/TransformStamped `parent → child` for a planar pose."""
+    m = cls()
+    m.header.stamp, m.header.frame_id, m.child_frame_id = stamp, parent, child
+    m.transform.translation.x, m.transform.translation.y = pose.x_m, pose.y_m
+    m.transform.translation.z = z_m
+    set_yaw(m.transform.rotation, pose.yaw_rad)
+    return m
+
+
+def rotate_scan(scan: LaserScan, yaw_rad: float) -> LaserScan:
+    """The scan seen from a frame turned by `yaw_rad` from the laser's (a yawed mount)."""
+    if yaw_rad == 0.0:
+        return scan
+    return replace(scan, angle_min=scan.angle_min + yaw_rad, angle_max=scan.angle_max + yaw_rad)

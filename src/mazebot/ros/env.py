@@ -13,6 +13,11 @@ from types import ModuleType
 from mazebot.errors import MazebotError
 
 SYSTEM_DIST = "/usr/lib/python3/dist-packages"
+MESSAGE_MODULES = ("sensor_msgs.msg", "nav_msgs.msg", "geometry_msgs.msg", "tf2_msgs.msg",
+                   "visualization_msgs.msg", "std_srvs.srv", "tf2_ros")  # fmt: skip
+DEBIAN_PACKAGES = ("ros-core python3-rospy python3-sensor-msgs python3-nav-msgs "
+                   "python3-geometry-msgs python3-tf2-msgs python3-tf2-ros "
+                   "python3-visualization-msgs python3-std-srvs")  # fmt: skip
 
 
 class RosUnavailable(MazebotError):
@@ -30,13 +35,11 @@ def import_ros() -> ModuleType:
         if p and p not in sys.path:
             sys.path.append(p)
     try:
-        importlib.import_module("sensor_msgs.msg")
-        importlib.import_module("nav_msgs.msg")
-        importlib.import_module("geometry_msgs.msg")
+        for mod in MESSAGE_MODULES:
+            importlib.import_module(mod)
         return importlib.import_module("rospy")
     except ModuleNotFoundError as err:
         raise RosUnavailable(
-            f"ROS 1 Python libraries not found ({err.name}); install Debian's ros-core "
-            "python3-rospy python3-sensor-msgs python3-nav-msgs python3-geometry-msgs "
-            "(or set MAZEBOT_ROS_PYTHONPATH)"
+            f"ROS 1 Python libraries not found ({err.name}); install Debian's "
+            f"{DEBIAN_PACKAGES} (or set MAZEBOT_ROS_PYTHONPATH)"
         ) from None

@@ -1,25 +1,39 @@
-"""`mazebot ros explore`: the explorer as a ROS 1 node on the TurtleBot 2 topics.
+"""`mazebot ros explore`: the explorer as a ROS 1 node — a drop-in for gmapping + explore_lite.
 
-Subscribes `odom` (nav_msgs/Odometry), `scan` (sensor_msgs/LaserScan) and
-`mobile_base/events/bumper` (kobuki_msgs/BumperEvent); every `sim.dt_s` (0.1 s) it runs the same `Brain` as
-the simulator (mapper → strategy → governor) and publishes geometry_msgs/Twist on
-`cmd_vel_mux/input/teleop`, and the map (nav_msgs/OccupancyGrid, frame `map` = the start
-pose) on `map` once a second when it changed. Robot time is the odometry stamp since the first
-message. Stale input is the governor's business: with no scan the robot stops and says why.
-Thin: conversions and a timer; no decisions here.
+In: `odom` (nav_msgs/Odometry), `scan` (any sensor_msgs/LaserScan: NaN and inf ranges are "no
+return"), `mobile_base/events/bumper` (kobuki_msgs/BumperEvent), tf (the laser's mount), and
+`~resume` (std_msgs/Bool, as explore_lite) / `~pause` (std_srvs/SetBool) to pause and resume.
+Out: see `mazebot.ros.outputs` — commands on `cmd_vel_mux/input/teleop`, `map → odom` on tf,
+`map`, `map_metadata`, `dynamic_map`, `~status`, `~path`, `~frontiers`.
+
+Every `sim.dt_s` of ROS time (which follows `/use_sim_time`, e.g. `rosbag play --clock`) one tick
+runs the same `Brain` as the simulator (mapper → strategy → governor). Robot time is the
+odometry stamp since the first message. The laser's mount (`base → scan frame`) is read from tf
+once, at the first scan; without it after `~laser_wait` s the TurtleBot 2's mount is used, and
+the node says so once. The map is saved (map_server pair, atomically) to `~map_dir` when the
+strategy is done, when `~time_limit` is reached and on shutdown (Ctrl-C, rosnode kill), with
+`explore.json` beside it (why it ended, the tick-time distribution). Thin: conversions,
+timers and bookkeeping; every decision is the brain's.
 """
 
 from __future__ import annotations
 
+import json
 import threading
+import time
+from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from mazebot.brain import Brain
-from mazebot.config import MazebotConfig
-from mazebot.msgs import BumperEvent, LaserScan, Odometry
+from mazebot.config import MazebotConfig, with_overrides
+from mazebot.msgs import BumperEvent, LaserScan, Odometry, Pose2D
 from mazebot.ros import convert
 from mazebot.ros.env import import_ros
 from mazebot.ros.kobuki import bumper_event_class
+from mazebot.ros.outputs import Outputs
+from mazebot.ros.params import ExploreSettings
 
 TOPICS = {
     "odom": "odom",
@@ -28,31 +42,63 @@ TOPICS = {
     "cmd": "cmd_vel_mux/input/teleop",
     "map": "map",
 }
+PLAN_PERIOD_S = 0.5  # s between ~path / ~frontiers messages
+
+
+def tick_stats(ticks_ms: list[float]) -> dict[str, float]:
+    """The distribution of per-tick work times (ms)."""
+    if not ticks_ms:
+        return {"n": 0}
+    a = np.asarray(ticks_ms)
+    q = np.percentile(a, [50, 90, 99])
+    return {"n": int(a.size), "mean_ms": round(float(a.mean()), 2), "p50_ms": round(float(q[0]), 2),
+            "p90_ms": round(float(q[1]), 2), "p99_ms": round(float(q[2]), 2),
+            "max_ms": round(float(a.max()), 2)}  # fmt: skip
 
 
 class ExplorerNode:
-    def __init__(self, config: MazebotConfig, strategy: str, mapper: str, seed: int):
+    def __init__(self, config: MazebotConfig, settings: ExploreSettings) -> None:
         self.rospy = rospy = import_ros()
-        from geometry_msgs.msg import Twist as RosTwist
-        from nav_msgs.msg import OccupancyGrid as RosGrid
+        import tf2_ros
         from nav_msgs.msg import Odometry as RosOdometry
         from sensor_msgs.msg import LaserScan as RosScan
+        from std_msgs.msg import Bool
+        from std_srvs.srv import SetBool, SetBoolResponse
 
-        self._twist_cls, self._grid_cls = RosTwist, RosGrid
-        self.brain = Brain(config, strategy, mapper, seed)
-        self.lock = threading.Lock()
+        self.config, self.s = config, settings
+        self._set_bool_response = SetBoolResponse
+        self.out = Outputs(rospy, settings.map_frame)
+        self.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
+        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.lock = threading.Lock()  # the latest messages
+        self.brain_lock = threading.Lock()  # the brain and the end of the run
+        self.brain: Brain | None = None
+        self.mount: Pose2D | None = None
         self.t0_s: float | None = None
         self.odom: Odometry | None = None
+        self.odom_stamp: Any = None
+        self.frames = (settings.odom_frame or "odom", settings.base_frame or "base_footprint")
         self.scan: LaserScan | None = None
+        self.first_scan_s: float | None = None
         self.bumpers = [False, False, False]
-        self.last_map_s = -1e9
-        self.last_map_version = -1
-        self.status = "starting"
-        self.cmd_pub = rospy.Publisher(TOPICS["cmd"], RosTwist, queue_size=1)
-        self.map_pub = rospy.Publisher(TOPICS["map"], RosGrid, queue_size=1, latch=True)
+        self.map_odom = Pose2D()
+        self.last_tf_stamp: Any = None
+        self.last_map_s, self.last_map_version = -1e9, -1
+        self.last_plan_s = -1e9
+        self.paused = False
+        self.ended: str | None = None
+        self.ticks_ms: list[float] = []
+        self.late_ticks = 0
         rospy.Subscriber(TOPICS["odom"], RosOdometry, self._on_odom, queue_size=5)
         rospy.Subscriber(TOPICS["scan"], RosScan, self._on_scan, queue_size=2)
         rospy.Subscriber(TOPICS["bumper"], bumper_event_class(), self._on_bumper, queue_size=10)
+        rospy.Subscriber("~resume", Bool, lambda m: self._pause(not m.data), queue_size=2)
+        rospy.Service("~pause", SetBool, self._on_pause)
+        self.out.set_status("starting")
+        rospy.on_shutdown(lambda: self.end("shutdown"))
+        self.tf_timer = rospy.Timer(
+            rospy.Duration(settings.transform_publish_period), self._publish_tf
+        )
         self.timer = rospy.Timer(rospy.Duration(config.sim.dt_s), self._tick)
 
     # -- callbacks: convert and store, nothing else ----------------------------------------
@@ -64,6 +110,11 @@ class ExplorerNode:
     def _on_odom(self, msg: Any) -> None:
         with self.lock:
             self.odom = convert.odometry_from_ros(msg, self._t0(convert.stamp_s(msg.header)))
+            self.odom_stamp = msg.header.stamp
+            if not self.s.odom_frame and msg.header.frame_id:
+                self.frames = (msg.header.frame_id.lstrip("/"), self.frames[1])
+            if not self.s.base_frame and msg.child_frame_id:
+                self.frames = (self.frames[0], msg.child_frame_id.lstrip("/"))
 
     def _on_scan(self, msg: Any) -> None:
         with self.lock:
@@ -75,31 +126,175 @@ class ExplorerNode:
             with self.lock:
                 self.bumpers[ev.bumper] = ev.state == BumperEvent.PRESSED
 
-    # -- the tick (sim.dt_s) ----------------------------------------------------------------------
-    def _tick(self, _event: Any) -> None:
+    def _pause(self, paused: bool) -> None:
+        if paused != self.paused:
+            self.paused = paused
+            self.rospy.loginfo("mazebot: exploration " + ("paused" if paused else "resumed"))
+
+    def _on_pause(self, req: Any) -> Any:
+        self._pause(bool(req.data))
+        return self._set_bool_response(success=True, message="paused" if req.data else "resumed")
+
+    # -- the laser's mount, once -----------------------------------------------------------
+    def _resolve_mount(self, scan: LaserScan, now_s: float) -> Pose2D | None:
+        base = self.frames[1]
+        frame = scan.frame_id.lstrip("/")
+        try:
+            t = self.tf_buffer.lookup_transform(base, frame, self.rospy.Time(0))
+            mount = convert.pose_from_transform(t.transform)
+            self.rospy.loginfo(
+                f"mazebot: laser '{frame}' at x {mount.x_m:.3f} m, y {mount.y_m:.3f} m, "
+                f"yaw {mount.yaw_rad:.3f} rad on '{base}' (from tf)"
+            )
+            if abs(mount.y_m) > 0.02:
+                self.rospy.logwarn(
+                    f"mazebot: the laser's sideways offset {mount.y_m:.3f} m is ignored"
+                )
+            return mount
+        except Exception as err:  # tf2 raises several lookup errors; all mean "not yet"
+            if self.first_scan_s is None:
+                self.first_scan_s = now_s
+            if now_s - self.first_scan_s < self.s.laser_wait:
+                return None
+            mount = Pose2D(self.config.laser.mount_x_m, 0.0, 0.0)
+            self.rospy.logwarn(
+                f"mazebot: no tf from '{base}' to the laser frame '{frame}' ({type(err).__name__}); "
+                f"using the TurtleBot 2's Kinect mount (x {mount.x_m} m); publish it on tf to "
+                "use yours"
+            )
+            return mount
+
+    def _make_brain(self, mount: Pose2D) -> Brain:
+        config = with_overrides(self.config, {"laser.mount_x_m": mount.x_m}, "tf")
+        return Brain(config, self.s.strategy, self.s.mapper, self.s.seed)
+
+    # -- the tick --------------------------------------------------------------------------
+    def _tick(self, event: Any) -> None:
         with self.lock:
-            odom, scan, bumpers = self.odom, self.scan, tuple(self.bumpers)
+            odom, scan, bumpers, stamp = self.odom, self.scan, tuple(self.bumpers), self.odom_stamp
             self.scan = None
-        if odom is None:
+        if odom is None or self.ended is not None:
             return
-        self.brain.sense(odom, scan)
-        d = self.brain.decide(odom.stamp_s, odom, bumpers)  # type: ignore[arg-type]
-        self.status = d.output.status
-        self.cmd_pub.publish(convert.twist_to_ros(d.twist, self._twist_cls))
+        if event is not None and event.last_duration is not None:
+            self.late_ticks += int(event.last_duration > self.config.sim.dt_s)
+        with self.brain_lock:
+            if self.ended is not None:
+                return
+            if self.brain is None:
+                mount = None if scan is None else self._resolve_mount(scan, odom.stamp_s)
+                if mount is None:
+                    self.out.twist()
+                    return
+                self.mount, self.brain = mount, self._make_brain(mount)
+            if scan is not None and self.mount is not None:
+                scan = convert.rotate_scan(scan, self.mount.yaw_rad)
+            if self.s.time_limit > 0 and odom.stamp_s >= self.s.time_limit:
+                self._end_locked("time")
+                return
+            t_work = time.perf_counter()
+            self.brain.sense(odom, scan)
+            if self.paused:
+                self.ticks_ms.append(1e3 * (time.perf_counter() - t_work))
+                self.out.twist()
+                self.out.set_status("paused")
+                status, d = "paused", None
+            else:
+                d = self.brain.decide(odom.stamp_s, odom, bumpers)  # type: ignore[arg-type]
+                self.ticks_ms.append(1e3 * (time.perf_counter() - t_work))
+                self.out.twist(d.twist.linear_x, d.twist.angular_z)
+                status = d.output.status
+                self.out.set_status(status)
+            with self.lock:
+                self.map_odom = convert.map_to_odom(self.brain.pose, odom.pose)
+            self._publish_map(odom.stamp_s, stamp)
+            if d is not None and odom.stamp_s - self.last_plan_s >= PLAN_PERIOD_S:
+                self.last_plan_s = odom.stamp_s
+                self.out.plan(d.output.telemetry, stamp)
+            if status == "done":
+                self.rospy.loginfo("mazebot: the strategy reports the maze explored")
+                self._end_locked("done")
+
+    def _publish_map(self, t_s: float, stamp: Any, force: bool = False) -> None:
+        assert self.brain is not None
         version = self.brain.mapper.map_version
-        if odom.stamp_s - self.last_map_s >= 1.0 and version != self.last_map_version:
-            self.last_map_s, self.last_map_version = odom.stamp_s, version
-            self.map_pub.publish(convert.grid_to_ros(d.grid, self._grid_cls, self.rospy.Time.now()))
-        if d.output.status == "done":
-            self.rospy.loginfo("mazebot: the strategy reports the maze explored; stopping")
-            self.cmd_pub.publish(self._twist_cls())
-            self.timer.shutdown()
+        due = t_s - self.last_map_s >= self.s.map_update_interval
+        if version != self.last_map_version and (due or force):
+            self.last_map_s, self.last_map_version = t_s, version
+            self.out.grid(self.brain.mapper.grid(), stamp)
+
+    def _publish_tf(self, _event: Any) -> None:
+        if self.brain is None:
+            return
+        with self.lock:
+            pose, odom_frame = self.map_odom, self.frames[0]
+        stamp = self.rospy.Time.now() + self.rospy.Duration(self.s.transform_tolerance)
+        if self.last_tf_stamp is not None and stamp <= self.last_tf_stamp:
+            return  # simulated time moves in steps: one transform per stamp (tf2 drops repeats)
+        self.last_tf_stamp = stamp
+        self.out.map_odom(pose, odom_frame, stamp)
+
+    # -- the end: stop, save ----------------------------------------------------------------
+    def end(self, reason: str) -> None:
+        with self.brain_lock:
+            self._end_locked(reason)
+
+    def _end_locked(self, reason: str) -> None:
+        if self.ended is not None:
+            return
+        self.ended = reason
+        self.timer.shutdown()
+        try:
+            self.out.twist()
+            self.out.set_status(reason)
+            if self.brain is not None and self.odom_stamp is not None:
+                self._publish_map(1e18, self.odom_stamp, force=True)
+        except Exception:  # publishing after rospy shut down: the map file matters more
+            pass
+        self._save(reason)
+
+    def _save(self, reason: str) -> None:
+        if not self.s.map_dir or self.brain is None:
+            self.rospy.loginfo(f"mazebot: ended ({reason}); no map saved")
+            return
+        from mazebot.atomic import atomic_write_text
+        from mazebot.record.mapfile import write_map
+
+        d = Path(self.s.map_dir).expanduser()
+        d.mkdir(parents=True, exist_ok=True)
+        pgm, yml = write_map(self.brain.mapper.grid(), d)
+        odom = self.odom
+        mount = self.mount
+        report = {
+            "end_reason": reason,
+            "robot_time_s": None if odom is None else round(odom.stamp_s, 3),
+            "strategy": self.s.strategy,
+            "mapper": self.s.mapper,
+            "seed": self.s.seed,
+            "laser_mount": None if mount is None else [mount.x_m, mount.y_m, mount.yaw_rad],
+            "tick_work": tick_stats(self.ticks_ms),
+            "late_ticks": self.late_ticks,
+            "tick_work_ms": [round(v, 3) for v in self.ticks_ms],
+        }
+        atomic_write_text(d / "explore.json", json.dumps(report) + "\n")
+        self.rospy.loginfo(f"mazebot: ended ({reason}); saved {yml} and {pgm.name}")
 
 
-def run_explorer(config: MazebotConfig, strategy: str, mapper: str, seed: int) -> None:
+def run_explorer(config: MazebotConfig, settings: ExploreSettings, argv: list[str]) -> None:
+    from mazebot.cli.run import check_names
+    from mazebot.ros.params import read_settings
+
     rospy = import_ros()
-    rospy.init_node("mazebot_explorer", disable_signals=False)
-    node = ExplorerNode(config, strategy, mapper, seed)
-    rospy.loginfo(f"mazebot explorer: strategy {strategy}, mapper {mapper}")
+    rospy.init_node("mazebot_explorer", argv=argv, disable_signals=False)
+    settings = read_settings(rospy.get_param, settings)
+    check_names(settings.strategy, settings.mapper)
+    if settings.mapper == "truth":
+        from mazebot.errors import ConfigError
+
+        raise ConfigError("~mapper / --mapper: 'truth' exists only in simulation; use slam or odom")
+    node = ExplorerNode(config, settings)
+    rospy.loginfo(
+        f"mazebot explorer: strategy {settings.strategy}, mapper {settings.mapper}, "
+        f"map to {settings.map_dir or '(not saved)'}"
+    )
     rospy.spin()
-    node.cmd_pub.publish(node._twist_cls())
+    node.end("shutdown")
