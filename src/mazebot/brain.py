@@ -9,20 +9,33 @@ Seeding: `seed_streams(seed)` is the one split of a run's seed, `SeedSequence(se
 the simulator's generator, the mapper's and the strategy's. The Brain takes the last two from
 it, the simulator (the run loop, the ROS simulator node) the first, so one seed gives the same
 streams in simulation and on the robot.
+
+Faults the brain notices on its own (`mazebot.safety_faults` says how the robot reacts):
+odometry that jumped or was reset is re-anchored before anything uses it
+(`mazebot.odometry_repair`); every scan is checked against the map at the predicted pose
+before the mapper folds it in (`mazebot.mapping.trust`), and when the map is lost the brain
+says so (`maps_lost`), starts a new map and restarts the strategy on it.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from mazebot.config import MazebotConfig
 from mazebot.explore.base import StrategyOutput
 from mazebot.mapping.grid import OccupancyGrid
+from mazebot.mapping.trust import MapTrust, TrustReport
 from mazebot.msgs import LaserScan, Observation, Odometry, Pose2D, Twist
+from mazebot.odometry_repair import OdometryRepair
 from mazebot.plugins import governor_sections, make_mapper, make_strategy
 from mazebot.safety import Governor, GovernorOutput
+from mazebot.safety_faults import FaultGuard
+
+MAP_EPOCH = 1_000_000_000  # map_version step when a new map replaces a lost one
 
 
 @dataclass(frozen=True, slots=True)
@@ -56,28 +69,72 @@ class Brain:
     def __init__(self, config: MazebotConfig, strategy: str, mapper: str, seed: int) -> None:
         streams = seed_streams(seed)
         self.config = config
+        self.mapper_name = mapper
+        self._streams = streams
         self.mapper = make_mapper(mapper, config, streams.mapper)
         self.strategy = make_strategy(strategy, config, streams.strategy)
         self.governor = Governor(governor_sections(config))
+        rc, rob = config.recovery, config.robot
+        self.repair = OdometryRepair(
+            rob.max_linear_mps, rob.max_angular_radps, rc.odom_slack_m,
+            math.radians(rc.odom_slack_deg),
+        )  # fmt: skip
+        self.trust = MapTrust(rc, config.laser.mount_x_m)
+        self.guard = FaultGuard(rc, config.safety, config.contest, config.sim)
         self.pose = Pose2D()
+        self.odom: Odometry | None = None
         self.scan: LaserScan | None = None
         self._scan_is_new = False
+        self._odom_fault: str | None = None
+        self.maps_lost: list[dict[str, Any]] = []  # {"t_s", "reason"} per lost map
 
     @property
     def needs_truth(self) -> bool:
         return bool(self.mapper.needs_truth)
 
+    @property
+    def map_version(self) -> int:
+        """The mapper's map version, stepped by MAP_EPOCH for each new map after a lost one."""
+        return len(self.maps_lost) * MAP_EPOCH + int(self.mapper.map_version)
+
     def sense(self, odom: Odometry, scan: LaserScan | None, truth: Pose2D | None = None) -> Pose2D:
         """Fold in the latest odometry and, if one arrived, a scan; returns the pose estimate."""
+        fixed = self.repair.update(odom)
+        if fixed.fault is not None and self._odom_fault is None:
+            self._odom_fault = fixed.fault
+        odom = fixed.odom
+        if scan is not None and not self.needs_truth:
+            moved = odom.pose if self.odom is None else odom.pose.relative_to(self.odom.pose)
+            predicted = moved if self.odom is None else self.pose.compose(moved)
+            self.trust.update(odom.stamp_s, scan, predicted, self.mapper.grid())
+        self.odom = odom
         self.pose = self.mapper.update(odom, scan, truth if self.needs_truth else None)
         if scan is not None:
             self.scan, self._scan_is_new = scan, True
         return self.pose
 
+    def _lose_map(self, t_s: float, reason: str) -> None:
+        """Say the map is lost, start a new one from here, restart the strategy on it."""
+        self.maps_lost.append({"t_s": round(t_s, 3), "reason": reason})
+        self.mapper = make_mapper(self.mapper_name, self.config, self._streams.mapper)
+        self.strategy.reset(self._streams.strategy)
+        self.trust.reset()
+        if self.odom is not None:
+            self.pose = self.mapper.update(self.odom, None, None)
+
     def decide(self, t_s: float, odom: Odometry, bumpers: tuple[bool, bool, bool]) -> Decision:
+        """Decide on the last sensed messages (`odom` is used only before the first `sense`)."""
+        trust: TrustReport = self.trust.update(t_s, None, self.pose, self.mapper.grid())
+        lost = None
+        if trust.state == "lost":
+            lost = trust.reason
+            self._lose_map(t_s, lost)
         grid = self.mapper.grid()
-        obs = Observation(t_s, odom, self.scan, self._scan_is_new, bumpers, self.pose)
+        seen = self.odom if self.odom is not None else odom
+        obs = Observation(t_s, seen, self.scan, self._scan_is_new, bumpers, self.pose)
         self._scan_is_new = False
         out = self.strategy.step(obs, grid, t_s)
         gov = self.governor.step(obs, grid, out.twist, t_s)
+        gov = self.guard.step(gov, obs, t_s, self._odom_fault, trust, lost)
+        self._odom_fault = None
         return Decision(obs, grid, out, gov)

@@ -1,7 +1,8 @@
 """The config tree of a run: robot, sensors, contest rules, strategies, mappers, SLAM.
 
 The composition root's data: each section is defined by the layer that owns it
-(`mazebot.sections`, `mazebot.safety_config`, `mazebot.explore.config`, `mazebot.slam.config`)
+(`mazebot.sections`, `mazebot.safety_config`, `mazebot.explore.config`, `mazebot.slam.config`,
+`mazebot.recovery_config`, `mazebot.faults_config`)
 and only the run loop, the ROS nodes and the CLI see the whole tree; components are handed
 their own sections. Loadable from YAML (`load_config`), overridable field by field
 (`with_overrides`, e.g. `--time` → `contest.time_limit_s`), dumped into every run's output
@@ -18,6 +19,8 @@ from pydantic import BaseModel, ValidationError
 
 from mazebot.errors import ConfigError, did_you_mean
 from mazebot.explore.config import StrategiesConfig
+from mazebot.faults_config import FaultsConfig
+from mazebot.recovery_config import RecoveryConfig
 from mazebot.safety_config import SafetyConfig
 from mazebot.sections import (
     ContestConfig,
@@ -43,6 +46,8 @@ class MazebotConfig(Section):
     safety: SafetyConfig = SafetyConfig()
     strategies: StrategiesConfig = StrategiesConfig()
     slam: SlamConfig = SlamConfig()
+    recovery: RecoveryConfig = RecoveryConfig()
+    faults: FaultsConfig = FaultsConfig()
 
 
 def _format_validation(source: str, err: ValidationError, model: type[BaseModel]) -> str:

@@ -9,10 +9,17 @@ Seeding: `mazebot.brain.seed_streams(seed)` gives the simulator, the mapper and 
 their own generators (the same split as on the robot), so a run is reproducible from its seed.
 The run's length is the config's `contest.time_limit_s` (the one limit the loop, the governor,
 the strategies and the dashboard read); `RunSpec(time_s=...)` is an override of it.
+
+Faults (`config.faults`, `mazebot.sim.fault_injector`): two more children of the same seed
+(after the three of `seed_streams`) draw the schedule and drive the injector, so a run without
+faults is unchanged. The brain receives the injector's view of each step, or nothing under lag
+(then the brain is skipped for the tick and the base keeps its last command until its timeout),
+while collisions, violations and the measures come from the true step.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import InitVar, dataclass, field
@@ -28,6 +35,8 @@ from mazebot.eval.truth import GroundTruth
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import BumperEvent, Pose2D, Twist
 from mazebot.plugins import DEFAULT_MAPPER, DEFAULT_STRATEGY, simulator_sections
+from mazebot.sim.fault_injector import FaultInjector
+from mazebot.sim.faults import schedule_for
 from mazebot.sim.simulator import SimStep, Simulator
 from mazebot.telemetry import Frame, FrameSink
 from mazebot.world.model import World
@@ -71,6 +80,7 @@ class RunResult:
     robot_time_s: float
     wall_time_s: float
     end_reason: str  # "time", "done", "interrupted", "stopped"
+    faults: dict[str, Any] = field(default_factory=dict)  # schedule, log, maps lost (or {})
 
 
 class Episode:
@@ -81,9 +91,6 @@ class Episode:
         cfg = spec.config
         self.sim = Simulator(spec.world, simulator_sections(cfg), seed_streams(spec.seed).sim)
         self.brain = Brain(cfg, spec.strategy, spec.mapper, spec.seed)
-        self.mapper, self.strategy, self.governor = (
-            self.brain.mapper, self.brain.strategy, self.brain.governor,
-        )  # fmt: skip
         assert spec.world.start is not None
         self.start = spec.world.start
         self.truth = GroundTruth(spec.world, self.start)
@@ -94,9 +101,31 @@ class Episode:
         self.max_penetration_m = 0.0
         self.done = False
         self.coverage = 0.0
-        self._last: SimStep = self.sim.reset()
+        self._last: SimStep = self.sim.reset()  # the true state now
+        self.faults: FaultInjector | None = None
+        if cfg.faults.preset != "none" or cfg.faults.file:
+            sched_rng, inj_rng = (
+                np.random.default_rng(s) for s in np.random.SeedSequence(spec.seed).spawn(5)[3:]
+            )
+            schedule = schedule_for(cfg.faults, spec.duration_s, sched_rng)
+            self.faults = FaultInjector(schedule, self.sim, inj_rng)
+        self._seen: SimStep = self._last  # what the brain last received
+        self._idle = False  # lag: the brain received nothing this tick
+        self._frame: Frame | None = None
         self._est = self._sense(self._last)
         self._next_series_s = 0.0
+
+    @property
+    def mapper(self):
+        return self.brain.mapper
+
+    @property
+    def strategy(self):
+        return self.brain.strategy
+
+    @property
+    def governor(self):
+        return self.brain.governor
 
     def _sense(self, st: SimStep) -> Pose2D:
         truth = st.true_pose.relative_to(self.start) if self.brain.needs_truth else None
@@ -108,49 +137,87 @@ class Episode:
 
     def step(self) -> Frame:
         """Decide at the current tick, act for one tick; returns the frame of the decision."""
-        st = self._last
+        st, seen = self._last, self._seen
         if st.t_s + 1e-9 >= self._next_series_s:
             self._record_series(st.t_s, self.mapper.grid())
             self._next_series_s += 1.0
-        d = self.brain.decide(st.t_s, st.odom, st.bumpers)
-        grid, out, gov = d.grid, d.output, d.governor
+        if self._idle and self._frame is not None:
+            frame, cmd = self._idle_frame(st), None
+        else:
+            frame = self._decide(st, seen)
+            cmd = frame.cmd
+        self.rows.append(self._row(st, seen, frame.cmd))
+        if self.done:
+            return frame
+        raw = self.sim.step(cmd)
+        self.collisions += sum(1 for e in raw.bumper_events if e.state == BumperEvent.PRESSED)
+        self.violations += int(raw.violation)
+        self.max_penetration_m = max(self.max_penetration_m, raw.penetration_m)
+        delivered = [raw] if self.faults is None else self.faults.sense(raw)
+        for s in delivered:
+            self._est = self._sense(s)
+        self._idle = not delivered
+        if delivered:
+            self._seen = delivered[-1]
+        self._last = raw
+        return frame
+
+    def _decide(self, st: SimStep, seen: SimStep) -> Frame:
+        d = self.brain.decide(st.t_s, seen.odom, seen.bumpers)
+        out, gov = d.output, d.governor
         frame = Frame(
             t_s=st.t_s,
             time_limit_s=self.spec.duration_s,
             tick_s=self.spec.config.sim.dt_s,
             pose=self._est,
-            odom_pose=st.odom.pose,
+            odom_pose=d.obs.odom.pose,
             cmd=gov.twist,
             desired=out.twist,
-            velocity=st.odom.twist,
+            velocity=seen.odom.twist,
             scan=d.obs.scan,
             scan_is_new=d.obs.scan_is_new,
-            bumpers=st.bumpers,
+            bumpers=seen.bumpers,
             strategy=self.spec.strategy,
             status=out.status,
             strategy_state=out.telemetry,
             safety_state={"state": gov.state, "reason": gov.reason, **gov.telemetry},
-            grid=grid,
-            map_version=self.mapper.map_version,
+            grid=d.grid,
+            map_version=self.brain.map_version,
             true_pose_map=st.true_pose.relative_to(self.start),
             coverage=self.coverage,
             violation=st.violation,
             min_obstacle_edge_m=st.min_edge_m,
+            extra=self._extra(brain="ran"),
         )
-        self.rows.append(self._row(st, gov.twist))
+        self._frame = frame
         if out.status == "done":
             self.done = True
-            return frame
-        nxt = self.sim.step(gov.twist)
-        self.collisions += sum(1 for e in nxt.bumper_events if e.state == BumperEvent.PRESSED)
-        self.violations += int(nxt.violation)
-        self.max_penetration_m = max(self.max_penetration_m, nxt.penetration_m)
-        self._est = self._sense(nxt)
-        self._last = nxt
         return frame
 
-    def _row(self, st: SimStep, cmd: Twist) -> tuple[float, ...]:
-        tp, op, ep = st.true_pose, st.odom.pose, self._est
+    def _idle_frame(self, st: SimStep) -> Frame:
+        """The tick the brain skipped (lag): its last frame, with the true state of now."""
+        assert self._frame is not None
+        return dataclasses.replace(
+            self._frame,
+            t_s=st.t_s,
+            scan_is_new=False,
+            true_pose_map=st.true_pose.relative_to(self.start),
+            coverage=self.coverage,
+            violation=st.violation,
+            min_obstacle_edge_m=st.min_edge_m,
+            extra=self._extra(brain="skipped (lag): the base keeps the last command"),
+        )
+
+    def _extra(self, brain: str) -> dict[str, Any]:
+        if self.faults is None and not self.brain.maps_lost:
+            return {}
+        out: dict[str, Any] = {"brain": brain, "maps_lost": len(self.brain.maps_lost)}
+        if self.faults is not None:
+            out["faults"] = self.faults.telemetry()
+        return out
+
+    def _row(self, st: SimStep, seen: SimStep, cmd: Twist) -> tuple[float, ...]:
+        tp, op, ep = st.true_pose, seen.odom.pose, self._est
         return (
             st.t_s, tp.x_m, tp.y_m, tp.yaw_rad, op.x_m, op.y_m, op.yaw_rad,
             ep.x_m, ep.y_m, ep.yaw_rad, cmd.linear_x, cmd.angular_z,
@@ -189,6 +256,7 @@ class Episode:
             "ate_m": ate_rmse(traj[:, 7:9], true_xy) if len(traj) else 0.0,
             "longest_stuck_s": longest,
             "stuck_s": total,
+            "maps_lost": len(self.brain.maps_lost),
             "distance_m": float(np.sum(np.hypot(np.diff(traj[:, 1]), np.diff(traj[:, 2]))))
             if len(traj) > 1
             else 0.0,
@@ -202,7 +270,19 @@ class Episode:
             robot_time_s=self.t_s,
             wall_time_s=wall_time_s,
             end_reason=end_reason,
+            faults=self._fault_record(),
         )
+
+    def _fault_record(self) -> dict[str, Any]:
+        if self.faults is None and not self.brain.maps_lost:
+            return {}
+        f = self.faults
+        return {
+            "preset": None if f is None else f.schedule.name,
+            "schedule": [] if f is None else f.schedule.as_list(),
+            "log": [] if f is None else f.log,
+            "maps_lost": self.brain.maps_lost,
+        }
 
 
 def run_episode(

@@ -20,7 +20,7 @@ from mazebot.config import MazebotConfig, load_config, with_overrides
 from mazebot.errors import ConfigError
 from mazebot.msgs import Pose2D
 from mazebot.plugins import DEFAULT_MAPPER, DEFAULT_STRATEGY, check_mapper, check_strategy
-from mazebot.runner import Episode, RunSpec, run_episode
+from mazebot.runner import Episode, RunResult, RunSpec, run_episode
 from mazebot.world.resolve import resolve_world as resolve_world
 
 console = Console()
@@ -59,6 +59,23 @@ def apply_time(config: MazebotConfig, time_s: float | None) -> MazebotConfig:
     return with_overrides(config, {"contest.time_limit_s": time_s}, "--time")
 
 
+def apply_faults(config: MazebotConfig, faults: str | None) -> MazebotConfig:
+    """`--faults PRESET|FILE` → the `faults:` section (a value ending in .yaml/.yml, holding a
+    '/', or naming an existing file is a fault file, loaded now so a bad one fails before the
+    run; anything else must be a preset)."""
+    from mazebot.sim.faults import load_fault_file, preset_schedule
+
+    if faults is None:
+        return config
+    if faults.endswith((".yaml", ".yml")) or "/" in faults or Path(faults).is_file():
+        load_fault_file(faults)
+        update: dict[str, Any] = {"faults.file": faults, "faults.preset": "none"}
+    else:
+        preset_schedule(faults, config.faults, 0.0, np.random.default_rng(0))  # checks the name
+        update = {"faults.preset": faults, "faults.file": None}
+    return with_overrides(config, update, "--faults")
+
+
 def build_spec(
     world: Path | None,
     seed: int | None,
@@ -67,8 +84,9 @@ def build_spec(
     time_s: float | None,
     config_path: Path | None,
     start: str | None = None,
+    faults: str | None = None,
 ) -> RunSpec:
-    config: MazebotConfig = load_config(config_path)
+    config: MazebotConfig = apply_faults(load_config(config_path), faults)
     seed = secrets.randbelow(2**31) if seed is None else seed
     strategy, mapper = check_names(strategy, mapper)
     config = apply_time(config, time_s)
@@ -88,7 +106,8 @@ def execute(
     realtime: bool,
     speed: float,
     quiet: bool = False,
-) -> Path:
+) -> RunResult:
+    """Run, close the sinks, write every output to `out`; returns the result."""
     from mazebot.record.run_output import write_run
 
     with Progress(
@@ -122,11 +141,17 @@ def execute(
             f"violations {m['violations']}, ATE {m['ate_m']:.3f} m, "
             f"{result.wall_time_s:.1f} s wall"
         )
+        f = result.faults
+        if f.get("preset"):
+            starts = sum(1 for n in f["log"] if n["phase"] == "start")
+            console.print(f"faults {f['preset']}: {starts} injected (run.json 'faults' lists them)")
+        for lost in f.get("maps_lost", []):
+            console.print(f"map lost at {lost['t_s']:.1f} s: {lost['reason']}; a new map was started")
         console.print(
             f"wrote {out}/ (map.pgm, map.yaml, world.yaml, run.json, trajectory.csv, "
             "summary.png, telemetry.jsonl)"
         )
-    return out
+    return result
 
 
 def register(app: typer.Typer) -> None:
@@ -154,9 +179,16 @@ def register(app: typer.Typer) -> None:
         bag: Annotated[
             Path | None, typer.Option(help="also write the run as a ROS 1 bag to this file")
         ] = None,
+        faults: Annotated[
+            str | None,
+            typer.Option(
+                help="fault preset (veer, dropout, ghosts, odom-jump, stuck-bumper, kidnap, "
+                "lag, all) or a fault file (.yaml)"
+            ),
+        ] = None,
     ) -> None:
         """Explore a maze in the simulator and write the map and the measures."""
-        spec = build_spec(world, seed, strategy, mapper, time, config, start)
+        spec = build_spec(world, seed, strategy, mapper, time, config, start, faults)
         out_dir = out or default_out(spec.seed)
         sinks: list[Any] = []
         pace = 1.0 if realtime else 0.0
@@ -200,5 +232,7 @@ def make_sinks(spec: RunSpec, out_dir: Path, live: bool, host: str, port: int) -
         console.print(f"dashboard: {server.url}")
         sinks.append(server)
     meta = {"seed": spec.seed, "world": spec.world.name, "mapper": spec.mapper}
+    if spec.config.faults.preset != "none" or spec.config.faults.file:
+        meta["faults"] = spec.config.faults.file or spec.config.faults.preset
     sinks.insert(0, TelemetryRecorder(out_dir, meta=meta))
     return sinks

@@ -2,7 +2,8 @@
 
 Every file is written atomically. `run.json` carries the seed, the full config, strategy,
 mapper, robot and wall time, the end reason, the final measures and their series (1 s of robot
-time apart), so a run can be reproduced and compared from its directory alone.
+time apart) and, in a run with faults, the schedule, every fault's start and end and each map
+declared lost with its reason, so a run can be reproduced and compared from its directory alone.
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ def run_record(result: RunResult, extra: dict[str, Any] | None = None) -> dict[s
         "series": result.series,
         "config": dump_config(spec.config),
         "python": platform.python_version(),
+        **({"faults": result.faults} if result.faults else {}),
         **(extra or {}),
     }
 

@@ -10,6 +10,8 @@ Guarantees:
   CENTER [−30°, 30°], RIGHT [−90°, −30°); nothing behind) emits PRESSED, then RELEASED.
 - The true pose is kept apart (`SimStep.true_pose`) for the measures; strategies never see it.
 - Ground-truth speed-rule check at every physics sub-step (`SimStep.violation`).
+- Fault hooks (used by `mazebot.sim.fault_injector` only): `right_wheel_scale` (veer),
+  `nudge_yaw` (heading slip the gyro sees), `lift_to` (a kidnap odometry does not see).
 """
 
 from __future__ import annotations
@@ -102,6 +104,7 @@ class Simulator:
         self.odometry_pose = Pose2D()
         self._state = np.zeros(8)
         self._tick = 0
+        self.right_wheel_scale = self.config.odometry.right_wheel_scale
         d = self.geometry.distance(self.pose.x_m, self.pose.y_m)
         return self._observe(
             (), self.pose, Twist(), False, d - self.config.robot.radius_m, 0.0, False, 0.0
@@ -132,7 +135,7 @@ class Simulator:
         min_edge, max_speed, depth, bearing, contact, violation = advance(
             st, target_v, target_w, n, cfg.sim.dt_s / n,
             rob.accel_linear_mps2, rob.accel_angular_radps2, rob.wheel_separation_m,
-            cfg.odometry.right_wheel_scale, rob.radius_m,
+            self.right_wheel_scale, rob.radius_m,
             c.near_distance_m, c.near_speed_mps, c.max_speed_mps,
             *odometry_params(cfg.odometry), z,
             g.width_m, g.height_m, g.boxes, g.cylinders, CONTACT_TOLERANCE_M,
@@ -151,6 +154,19 @@ class Simulator:
             events, self.pose, Twist(v_true, w_true), bool(contact), min_edge, max_speed,
             bool(violation), depth,
         )  # fmt: skip
+
+    # -- fault hooks --------------------------------------------------------------------------
+    def nudge_yaw(self, dyaw_rad: float) -> None:
+        """Turn the base in place by `dyaw_rad` (a wheel slipping); the gyro sees it."""
+        p, o = self.pose, self.odometry_pose
+        self.pose = Pose2D(p.x_m, p.y_m, wrap_angle(p.yaw_rad + dyaw_rad))
+        self.odometry_pose = Pose2D(o.x_m, o.y_m, wrap_angle(o.yaw_rad + dyaw_rad))
+
+    def lift_to(self, pose: Pose2D) -> None:
+        """Pick the robot up and put it down at `pose` (standing still); odometry does not
+        see it. The caller checks that the footprint fits there."""
+        self.pose = Pose2D(pose.x_m, pose.y_m, wrap_angle(pose.yaw_rad))
+        self.v_mps = self.w_radps = 0.0
 
     def _update_bumpers(self, contact: bool, angle_rad: float) -> tuple[BumperEvent, ...]:
         which = bumper_for_angle(angle_rad) if contact else None

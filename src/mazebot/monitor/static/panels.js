@@ -111,4 +111,17 @@ export function renderPanels(f) {
   setText("safety-state", sf.state !== undefined ? String(sf.state) : "–");
   ss2.dataset.state = sf.state !== undefined ? String(sf.state) : "";
   kvTable("safety-table", sf, ["state"]);
+  // injected faults (simulation) and maps declared lost
+  const ex = f.extra || {};
+  const fx = ex.faults;
+  setText("faults-preset", fx ? String(fx.preset) : "none");
+  const rows = {};
+  if (fx) {
+    (fx.active || []).forEach((a, i) => { rows[`active ${i + 1}`] = a; });
+    (fx.recent || []).slice().reverse().forEach((n) => {
+      rows[`${fmt(n.t_s, 1)} s ${n.kind} ${n.phase}`] = n.what;
+    });
+  }
+  if (ex.maps_lost) rows["maps lost"] = ex.maps_lost;
+  kvTable("faults-table", rows);
 }

@@ -1,0 +1,118 @@
+"""The governor's fault rules: stop, or slow, while the brain cannot trust what it knows.
+
+`FaultGuard.step` runs after `Governor.step` on the same tick and can only make its output
+stricter (a stop, a lower speed cap), never looser, so every guarantee of `mazebot.safety`
+still holds. In priority order, below the time limit:
+
+1. ``map_lost`` — the brain declared the map lost (`mazebot.mapping.trust`) and started a new
+   one: stand still for ``recovery.map_lost_hold_s``.
+2. ``odom_jump`` — odometry jumped or was reset (`mazebot.odometry_repair` re-anchored it):
+   stand still for ``safety.odom_jump_hold_s``.
+3. ``map_suspect`` — the scan contradicts the map at the estimated pose: stand still until it
+   clears (or is declared lost).
+4. ``late_ticks`` — a tick came more than ``recovery.lag_gap_factor`` ticks after the one before
+   (a loaded laptop: the base runs the last command until its timeout): hold |v| to the near
+   speed for ``recovery.lag_hold_s``, so travel between decisions can never break the rule.
+5. ``bumper_stuck`` — a bumper pressed for ``recovery.bumper_stuck_s`` while the scan sees
+   nothing within 0.3 m ahead: named as suspect; the bumper rule (no forward motion) stays.
+
+No clock, no I/O.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from mazebot.mapping.trust import TrustReport
+from mazebot.msgs import Observation, Twist
+from mazebot.recovery_config import RecoveryConfig
+from mazebot.safety import GovernorOutput
+from mazebot.safety_config import SafetyConfig
+from mazebot.sections import ContestConfig, SimConfig
+
+STUCK_CLEAR_AHEAD_M = 0.3
+
+
+class FaultGuard:
+    def __init__(
+        self, recovery: RecoveryConfig, safety: SafetyConfig, contest: ContestConfig, sim: SimConfig
+    ) -> None:
+        self.recovery, self.safety, self.contest, self.sim = recovery, safety, contest, sim
+        self._hold_until_s = -math.inf
+        self._hold: tuple[str, str] = ("", "")
+        self._last_t_s: float | None = None
+        self._late_until_s = -math.inf
+        self._late_reason = ""
+        self._pressed_since: float | None = None
+
+    def step(
+        self,
+        gov: GovernorOutput,
+        obs: Observation,
+        t_s: float,
+        odom_fault: str | None = None,
+        trust: TrustReport | None = None,
+        map_lost: str | None = None,
+    ) -> GovernorOutput:
+        rc, dt = self.recovery, self.sim.dt_s
+        gap = None if self._last_t_s is None else t_s - self._last_t_s
+        self._last_t_s = t_s
+        if gap is not None and gap > rc.lag_gap_factor * dt + 1e-9:
+            self._late_until_s = t_s + rc.lag_hold_s
+            self._late_reason = f"ticks arriving late ({gap:.2f} s apart): held to the near speed"
+        self._pressed_since = (
+            (self._pressed_since if self._pressed_since is not None else t_s)
+            if any(obs.bumpers)
+            else None
+        )
+        tele = dict(gov.telemetry)
+        if trust is not None and trust.contradicting_frac is not None:
+            tele["map_contradiction"] = round(trust.contradicting_frac, 3)
+        if gov.state == "time_limit":
+            return gov
+        if map_lost is not None:
+            self._hold_until_s = t_s + rc.map_lost_hold_s
+            self._hold = ("map_lost", f"{map_lost}; started a new map")
+        elif odom_fault is not None:
+            self._hold_until_s = t_s + self.safety.odom_jump_hold_s
+            self._hold = ("odom_jump", odom_fault)
+        if t_s < self._hold_until_s - 1e-9 or map_lost is not None or odom_fault is not None:
+            return _stop(*self._hold, tele)
+        if trust is not None and trust.state == "suspect":
+            return _stop("map_suspect", trust.reason, tele)
+        if t_s < self._late_until_s:
+            k = 1.0 - self.safety.speed_margin_frac
+            cap = self.contest.near_speed_mps * k
+            v = gov.twist.linear_x
+            if abs(v) > cap:
+                tele.update(cap_mps=cap, state="late_ticks", reason=self._late_reason)
+                return GovernorOutput(
+                    Twist(max(-cap, min(cap, v)), gov.twist.angular_z),
+                    "late_ticks", self._late_reason, tele,
+                )  # fmt: skip
+        if (
+            gov.state == "bumper"
+            and self._pressed_since is not None
+            and t_s - self._pressed_since >= rc.bumper_stuck_s
+            and _or_inf(tele.get("clearance_scan_m")) > STUCK_CLEAR_AHEAD_M
+        ):
+            held = t_s - self._pressed_since
+            reason = (
+                f"bumper pressed {held:.1f} s with nothing seen ahead: a stuck bumper? "
+                "no forward motion"
+            )
+            tele.update(state="bumper_stuck", reason=reason)
+            return GovernorOutput(gov.twist, "bumper_stuck", reason, tele)
+        if tele is not gov.telemetry and "map_contradiction" in tele:
+            return GovernorOutput(gov.twist, gov.state, gov.reason, tele)
+        return gov
+
+
+def _stop(state: str, reason: str, tele: dict[str, Any]) -> GovernorOutput:
+    tele.update(cap_mps=0.0, state=state, reason=reason)
+    return GovernorOutput(Twist(), state, reason, tele)
+
+
+def _or_inf(x: float | None) -> float:
+    return math.inf if x is None else float(x)
