@@ -9,6 +9,7 @@ import pytest
 
 from mazebot.config import MazebotConfig
 from mazebot.msgs import BumperEvent, Pose2D, Twist
+from mazebot.plugins import simulator_sections
 from mazebot.sim import Simulator
 from mazebot.sim.fault_injector import FaultInjector
 from mazebot.sim.faults import FaultEvent, FaultSchedule
@@ -22,7 +23,7 @@ WORLD = World(5.0, 5.0, (Box(3.05, 2.5, 0.1, 4.0),), Pose2D(1.0, 2.5, 0.0), "tes
 
 
 def inject(*events: FaultEvent, seed: int = 0) -> tuple[Simulator, FaultInjector]:
-    sim = Simulator(WORLD, CFG, np.random.default_rng(seed))
+    sim = Simulator(WORLD, simulator_sections(CFG), np.random.default_rng(seed))
     sim.reset()
     return sim, FaultInjector(FaultSchedule("test", events), sim, np.random.default_rng(seed))
 

@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from mazebot.cli.run import apply_faults as with_faults
 from mazebot.config import MazebotConfig
 from mazebot.errors import ConfigError
 from mazebot.faults_config import PRESETS, FaultsConfig
-from mazebot.cli.run import apply_faults as with_faults
 from mazebot.sim.faults import load_fault_file, preset_schedule, schedule_for
 
 C = FaultsConfig()

@@ -146,7 +146,9 @@ def execute(
             starts = sum(1 for n in f["log"] if n["phase"] == "start")
             console.print(f"faults {f['preset']}: {starts} injected (run.json 'faults' lists them)")
         for lost in f.get("maps_lost", []):
-            console.print(f"map lost at {lost['t_s']:.1f} s: {lost['reason']}; a new map was started")
+            console.print(
+                f"map lost at {lost['t_s']:.1f} s: {lost['reason']}; a new map was started"
+            )
         console.print(
             f"wrote {out}/ (map.pgm, map.yaml, world.yaml, run.json, trajectory.csv, "
             "summary.png, telemetry.jsonl)"
