@@ -29,6 +29,7 @@ import numpy as np
 
 from mazebot.brain import Brain, seed_streams
 from mazebot.config import MazebotConfig, with_overrides
+from mazebot.eval.faults import recovery_delays
 from mazebot.eval.measures import map_measures
 from mazebot.eval.trajectory import ate_rmse, stuck_spans, t_reach
 from mazebot.eval.truth import GroundTruth
@@ -257,6 +258,7 @@ class Episode:
             "longest_stuck_s": longest,
             "stuck_s": total,
             "maps_lost": len(self.brain.maps_lost),
+            **self._fault_measures(traj),
             "distance_m": float(np.sum(np.hypot(np.diff(traj[:, 1]), np.diff(traj[:, 2]))))
             if len(traj) > 1
             else 0.0,
@@ -272,6 +274,19 @@ class Episode:
             end_reason=end_reason,
             faults=self._fault_record(),
         )
+
+    def _fault_measures(self, traj: np.ndarray) -> dict[str, Any]:
+        """Faults injected, and the recovery of the isolated ones (`mazebot.eval.faults`)."""
+        if self.faults is None or len(traj) == 0:
+            return {"faults_injected": 0, "fault_recoveries": 0, "fault_recovery_max_s": None}
+        rec = recovery_delays(
+            self.faults.schedule.as_list(), traj[:, 0], traj[:, 12], traj[:, 13], self.t_s
+        )
+        return {
+            "faults_injected": sum(1 for n in self.faults.log if n["phase"] == "start"),
+            "fault_recoveries": len(rec),
+            "fault_recovery_max_s": round(max(rec), 3) if rec else None,
+        }
 
     def _fault_record(self) -> dict[str, Any]:
         if self.faults is None and not self.brain.maps_lost:
