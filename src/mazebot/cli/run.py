@@ -63,6 +63,8 @@ def apply_faults(config: MazebotConfig, faults: str | None) -> MazebotConfig:
     """`--faults PRESET|FILE` → the `faults:` section (a value ending in .yaml/.yml, holding a
     '/', or naming an existing file is a fault file, loaded now so a bad one fails before the
     run; anything else must be a preset)."""
+    import numpy as np
+
     from mazebot.sim.faults import load_fault_file, preset_schedule
 
     if faults is None:
