@@ -29,7 +29,7 @@ import numpy as np
 
 from mazebot.brain import Brain, seed_streams
 from mazebot.config import MazebotConfig, with_overrides
-from mazebot.eval.faults import recovery_delays
+from mazebot.eval.recovery import recovery_delays
 from mazebot.eval.measures import map_measures
 from mazebot.eval.trajectory import ate_rmse, stuck_spans, t_reach
 from mazebot.eval.truth import GroundTruth
@@ -276,7 +276,7 @@ class Episode:
         )
 
     def _fault_measures(self, traj: np.ndarray) -> dict[str, Any]:
-        """Faults injected, and the recovery of the isolated ones (`mazebot.eval.faults`)."""
+        """Faults injected, and the recovery of the isolated ones (`mazebot.eval.recovery`)."""
         if self.faults is None or len(traj) == 0:
             return {"faults_injected": 0, "fault_recoveries": 0, "fault_recovery_max_s": None}
         rec = recovery_delays(

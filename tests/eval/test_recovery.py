@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mazebot.eval.faults import recovery_delays
+from mazebot.eval.recovery import recovery_delays
 
 T = np.round(np.arange(0.0, 60.0, 0.1), 1)
 
