@@ -29,8 +29,8 @@ import numpy as np
 
 from mazebot.brain import Brain, seed_streams
 from mazebot.config import MazebotConfig, with_overrides
-from mazebot.eval.recovery import recovery_delays
 from mazebot.eval.measures import map_measures
+from mazebot.eval.recovery import recovery_delays
 from mazebot.eval.trajectory import ate_rmse, stuck_spans, t_reach
 from mazebot.eval.truth import GroundTruth
 from mazebot.mapping.grid import OccupancyGrid

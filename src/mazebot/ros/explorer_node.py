@@ -216,7 +216,7 @@ class ExplorerNode:
 
     def _publish_map(self, t_s: float, stamp: Any, force: bool = False) -> None:
         assert self.brain is not None
-        version = self.brain.mapper.map_version
+        version = self.brain.map_version  # a new map after a lost one counts
         due = t_s - self.last_map_s >= self.s.map_update_interval
         if version != self.last_map_version and (due or force):
             self.last_map_s, self.last_map_version = t_s, version
