@@ -80,3 +80,67 @@ class RayBackend:
 
     def close(self, kill: bool = False) -> None:
         self._ray.shutdown()
+
+
+class LocalHead:
+    """A private Ray head on 127.0.0.1 (`ray start --head --block`) for tests and benchmarks.
+
+    Its own process group, temp dir and auth token, so it never touches another Ray on the
+    machine; `close()` ends exactly that group. `env` is what a client needs to join it.
+    """
+
+    def __init__(self, cpus: int, start_timeout_s: float = 120.0) -> None:
+        import os
+        import secrets
+        import subprocess
+        import sys
+        import tempfile
+        import time
+        from pathlib import Path
+
+        self.temp = tempfile.mkdtemp(prefix="mzray", dir="/tmp")  # unix sockets: short paths
+        with socket.socket() as s:
+            s.bind(("127.0.0.1", 0))
+            port = int(s.getsockname()[1])
+        self.address = f"127.0.0.1:{port}"
+        self.env = {**os.environ, "RAY_AUTH_TOKEN": secrets.token_hex(32),
+                    "RAY_USAGE_STATS_ENABLED": "0"}  # fmt: skip
+        ray_cli = str(Path(sys.executable).parent / "ray")
+        t0 = time.monotonic()
+        self._proc = subprocess.Popen(
+            [ray_cli, "start", "--head", "--block", "--node-ip-address=127.0.0.1",
+             f"--port={port}", f"--num-cpus={cpus}", "--include-dashboard=false",
+             "--disable-usage-stats", "--object-store-memory=100000000",
+             f"--temp-dir={self.temp}"],
+            env=self.env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            start_new_session=True,
+        )  # fmt: skip
+        while True:
+            if self._proc.poll() is not None:
+                self.close()
+                raise RuntimeError("ray start --head exited")
+            try:
+                socket.create_connection(("127.0.0.1", port), timeout=1).close()
+                break
+            except OSError:
+                if time.monotonic() - t0 > start_timeout_s:
+                    self.close()
+                    raise RuntimeError(f"no Ray head after {start_timeout_s:g} s") from None
+                time.sleep(0.5)
+        self.startup_s = time.monotonic() - t0
+
+    def close(self) -> None:
+        import contextlib
+        import os
+        import shutil
+        import signal
+        import subprocess
+
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(self._proc.pid, signal.SIGTERM)
+        with contextlib.suppress(subprocess.TimeoutExpired):
+            self._proc.wait(timeout=20)
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(self._proc.pid, signal.SIGKILL)  # whatever of the group is left
+        self._proc.wait()
+        shutil.rmtree(self.temp, ignore_errors=True)

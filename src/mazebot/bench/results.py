@@ -69,7 +69,13 @@ class ResultsFile:
                 os.close(dfd)
 
 
-TIMING_FIELDS = ("wall_s", "host", "pid")  # where and how fast: not part of a run's result
+TIMING_FIELDS = (
+    "wall_s",
+    "step_mean_ms",
+    "step_max_ms",
+    "host",
+    "pid",
+)  # where and how fast: not part of a run's result
 
 
 def comparable_rows(path: Path) -> dict[str, dict[str, Any]]:

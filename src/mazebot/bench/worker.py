@@ -2,8 +2,8 @@
 
 `run_job` never raises for a run that fails: the row says `status: failed` with a one-line
 reason, and the sweep goes on. Rows hold no per-tick data: the final measures of `run.json`,
-the end reason, robot and wall time, and coverage every `SERIES_DT_S` of robot time (for the
-coverage bands). Everything in a row except `TIMING_FIELDS` is a function of the job alone:
+the end reason, robot and wall time, motion statistics, the strategy's step time, and coverage
+every `SERIES_DT_S` of robot time (for the coverage bands). Everything in a row except `TIMING_FIELDS` is a function of the job alone:
 identical jobs give identical rows on any backend. `--keep` adds the run's outputs on disk.
 """
 
@@ -13,10 +13,16 @@ import os
 import platform
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 from mazebot.bench.job import Job
 from mazebot.bench.results import TIMING_FIELDS as TIMING_FIELDS
+from mazebot.runner import TRAJECTORY_COLUMNS
+
+if TYPE_CHECKING:
+    from mazebot.runner import Episode
 
 SERIES_DT_S = 5.0
 KEEP_CHOICES = ("none", "telemetry", "maps", "all")
@@ -58,6 +64,49 @@ def _coverage_series(series: list[dict[str, float]]) -> list[float]:
     return out
 
 
+def motion_stats(trajectory: np.ndarray) -> dict[str, float]:
+    """Mean true speed, share of ticks above 0.11 m/s, share turning in place (v < 0.02 m/s,
+    |w| > 0.2 rad/s), over the run's ticks."""
+    if not len(trajectory):
+        return {"mean_speed_mps": 0.0, "fast_share": 0.0, "turn_in_place_share": 0.0}
+    v = np.abs(trajectory[:, TRAJECTORY_COLUMNS.index("actual_v_mps")])
+    w = np.abs(trajectory[:, TRAJECTORY_COLUMNS.index("actual_w_radps")])
+    return {
+        "mean_speed_mps": round(float(v.mean()), 5),
+        "fast_share": round(float(np.mean(v > 0.11)), 5),
+        "turn_in_place_share": round(float(np.mean((v < 0.02) & (w > 0.2))), 5),
+    }
+
+
+class _StepTimer:
+    """Wall time of the strategy's `step` (a timing field: it varies with the machine)."""
+
+    def __init__(self) -> None:
+        self.times_s: list[float] = []
+        self._wrapped = False
+
+    def __call__(self, ep: Episode) -> None:
+        if self._wrapped:
+            return
+        inner = ep.strategy.step
+
+        def step(*args: Any, **kwargs: Any) -> Any:
+            t0 = time.perf_counter()
+            out = inner(*args, **kwargs)
+            self.times_s.append(time.perf_counter() - t0)
+            return out
+
+        ep.strategy.step = step  # type: ignore[method-assign]
+        self._wrapped = True
+
+    def stats(self) -> dict[str, float]:
+        t = self.times_s[1:]  # the first step includes one-off set-up
+        if not t:
+            return {"step_mean_ms": 0.0, "step_max_ms": 0.0}
+        return {"step_mean_ms": round(1e3 * sum(t) / len(t), 4),
+                "step_max_ms": round(1e3 * max(t), 4)}  # fmt: skip
+
+
 def run_job(job: Job, keep: str = "none", keep_dir: str | None = None) -> dict[str, Any]:
     """One full run of `job` through the runner's public API; its row (never raises)."""
     t0 = time.perf_counter()
@@ -76,7 +125,8 @@ def run_job(job: Job, keep: str = "none", keep_dir: str | None = None) -> dict[s
             out.mkdir(parents=True, exist_ok=True)
             meta = {"seed": job.seed, "world": world.name, "mapper": job.mapper, "key": job.key}
             sinks.append(TelemetryRecorder(out, meta=meta))
-        result = run_episode(spec, sinks=sinks)
+        timer = _StepTimer()
+        result = run_episode(spec, sinks=sinks, on_tick=timer)
         for sink in sinks:
             sink.close()
         if result.end_reason == "interrupted":
@@ -94,8 +144,10 @@ def run_job(job: Job, keep: str = "none", keep_dir: str | None = None) -> dict[s
         "end_reason": result.end_reason,
         "robot_time_s": round(result.robot_time_s, 3),
         **result.measures,
+        **motion_stats(result.trajectory),
         "coverage_series": _coverage_series(result.series),
         "series_dt_s": SERIES_DT_S,
+        **timer.stats(),
         "wall_s": round(time.perf_counter() - t0, 3),
         "host": platform.node(),
         "pid": os.getpid(),
