@@ -2,7 +2,7 @@
 
 Workers are spawned (not forked) with `NUMBA_NUM_THREADS=1` in their environment, so N
 workers use N cores and never fight over them; they ignore SIGINT (the driver owns Ctrl-C and
-ends them). Rows are yielded as runs finish. A worker that dies (a crash, the OOM killer)
+ends them) and, on Linux, die with the driver even when it is SIGKILLed. Rows are yielded as runs finish. A worker that dies (a crash, the OOM killer)
 breaks the pool: it is rebuilt and the runs in flight are tried again; a run that was in flight
 at `MAX_ATTEMPTS` breaks is recorded as failed.
 """
@@ -12,6 +12,7 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import signal
+import sys
 from collections import deque
 from collections.abc import Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -26,6 +27,13 @@ MAX_ATTEMPTS = 3
 
 def _init_worker() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if sys.platform == "linux":  # die with the driver, even when it is SIGKILLed
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+        if os.getppid() == 1:  # the driver died before prctl took effect
+            os._exit(1)
 
 
 def default_jobs() -> int:

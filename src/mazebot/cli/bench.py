@@ -8,6 +8,7 @@ runs in flight are lost, every finished one is on disk).
 
 from __future__ import annotations
 
+import signal
 import sys
 from pathlib import Path
 from typing import Annotated, Any
@@ -124,6 +125,7 @@ def run_sweep_cli(
             f"{len(p.pending)} to go on {where}"
         )
     failed = sum(1 for r in p.rows.values() if r.get("status") != "ok")
+    signal.signal(signal.SIGTERM, signal.default_int_handler)  # `kill` stops as Ctrl-C does
     try:
         with Progress(
             TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
