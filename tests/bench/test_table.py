@@ -51,7 +51,7 @@ def test_failed_runs_are_counted_not_measured() -> None:
 
 
 def test_bound_column_appears_with_the_bound() -> None:
-    rows = [_row(0, bound_s=50.0), _row(2, bound_s=51.0)]
+    rows = [_row(0, bound_t95_s=50.0), _row(2, bound_t95_s=51.0)]
     g = summarize(rows)
     assert g["t95_over_bound_median"] == (100 / 50 + 102 / 51) / 2
     assert "t95 / bound" in markdown_table(rows)

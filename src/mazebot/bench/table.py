@@ -4,7 +4,7 @@ Pure functions of the rows (order does not matter: an interrupted-and-resumed sw
 same table as an uninterrupted one). Medians are the mean of the two middle values for even
 counts (as `statistics.median`); quantiles interpolate linearly; a t95 that was not reached
 counts as infinite ("—"), so a median is "—" when fewer than half the runs reached 95 %.
-t95 / bound appears when the rows carry the physical lower bound (`bound_s`). The Markdown
+t95 / bound appears when the rows carry the physical lower bound (`bound_t95_s`). The Markdown
 table holds no wall times (it depends on the rows' results only); the CSV adds them.
 """
 
@@ -64,8 +64,8 @@ def summarize(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "t95_median_s": quantile(t95, 0.5), "t95_p90_s": quantile(t95, 0.9), "t95_max_s": max(t95),
         "t95_reached": sum(1 for t in t95 if not math.isinf(t)),
     }  # fmt: skip
-    if all(r.get("bound_s") for r in ok):
-        ratio = [_t95(r) / float(r["bound_s"]) for r in ok]
+    if all(r.get("bound_t95_s") for r in ok):
+        ratio = [_t95(r) / float(r["bound_t95_s"]) for r in ok]
         out |= {"t95_over_bound_median": quantile(ratio, 0.5), "t95_over_bound_max": max(ratio)}
     for name in ("collisions", "longest_stuck_s", "stuck_s", "wall_s"):
         vals = [float(r.get(name) or 0.0) for r in ok]
