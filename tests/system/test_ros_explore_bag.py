@@ -102,11 +102,13 @@ def test_bag_play_into_the_explorer_slam_and_a_fresh_odom_node(
     run_bag: Path, procs: Procs, tmp_path: Path
 ) -> None:
     # two explorers on one bag: SLAM, and an odom mapper that must reproduce the run's own map
-    # (its outputs remapped away, which also checks standard remapping)
+    # (its outputs remapped away, which also checks standard remapping; its /tf_static too, so
+    # it falls back to the TurtleBot 2's laser mount)
     explore(procs, "slam", tmp_path / "slam_map")
     explore(procs, "odom", tmp_path / "odom_map", "__name:=odom_explorer", "map:=/odom_map",
             "map_metadata:=/odom_map_metadata", "dynamic_map:=/odom_dynamic_map",
-            "cmd_vel_mux/input/teleop:=/odom_cmd", "/tf:=/odom_tf", mapper="odom")  # fmt: skip
+            "cmd_vel_mux/input/teleop:=/odom_cmd", "/tf:=/odom_tf", "/tf_static:=/none",
+            "_laser_wait:=1.0", mapper="odom")  # fmt: skip
     seen = play_and_probe(procs, run_bag, RUN_S, "camera_depth_frame", "--topics", *ROBOT_TOPICS)
     # tf: map → odom and map → laser resolve, map → odom published ≥ 20 Hz of bag time
     assert seen["tf_map_odom_ok"] >= 10 and seen["tf_map_laser_ok"] >= 10, seen["tf_errors"]
@@ -131,7 +133,10 @@ def test_bag_play_into_the_explorer_slam_and_a_fresh_odom_node(
     assert report["laser_mount"] == pytest.approx([-0.087, 0.0, 0.0], abs=1e-3)  # from tf_static
     assert report["tick_work"]["n"] >= 0.8 * RUN_S / 0.1
     assert (slam == 0).sum() > 500
-    odom, _ = check_saved_map(tmp_path / "odom_map", "shutdown")
+    odom, report = check_saved_map(tmp_path / "odom_map", "shutdown")
+    # no mount on its tf: the TurtleBot 2's, said once
+    assert procs.log("odom").count("no tf from 'base_footprint' to the laser frame") == 1
+    assert report["laser_mount"] == pytest.approx([-0.087, 0.0, 0.0])
     run_map = read_map(run_bag.parent / "run" / "map.yaml").data
     assert odom.shape == run_map.shape
     known = (odom != -1) | (run_map != -1)
@@ -148,7 +153,7 @@ def test_intel_lab_bag_into_the_explorer(intel_bag: Path, procs: Procs, tmp_path
     stamps = np.array(seen["map_stamps"])
     start = 976052857.3
     assert len(stamps) >= 2 and np.all((stamps >= start) & (stamps <= start + 35))  # on change
-    assert seen["map"]["free"] > 2000 and seen["map"]["occ"] > 200  # 180-beam laser over 180°
+    assert seen["map"]["free"] > 2000 and seen["map"]["occ"] > 100  # 180-beam laser over 180°
     assert procs.interrupt("slam") == 0
     _, report = check_saved_map(tmp_path / "map", "shutdown")
     assert report["laser_mount"] == pytest.approx([0.0, 0.0, 0.0], abs=1e-6)

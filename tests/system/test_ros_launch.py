@@ -38,15 +38,17 @@ def launch(procs: Procs, tmp_path: Path, *args: str, **env: str) -> Path:
 
 
 @pytest.mark.timeout(240)
-def test_roslaunch_sim_and_explorer_explore_and_save_the_map_when_done(
+def test_roslaunch_sim_and_explorer_explore_return_home_and_save_the_map(
     procs: Procs, tmp_path: Path
 ) -> None:
-    map_dir = launch(procs, tmp_path, "speed:=2", "mapper:=odom", "time_limit:=150")
+    map_dir = launch(procs, tmp_path, "speed:=2", "mapper:=odom", "time_limit:=150",
+                     "return_home:=true")  # fmt: skip
     report_file = map_dir / "explore.json"
     wait_for(report_file.is_file, 180, "the explorer to finish and save the map")
     report = json.loads(report_file.read_text())
     log = procs.log("launch")
-    assert report["end_reason"] == "done", log[-3000:]
+    assert report["end_reason"] == "done" and report["returned_home"], log[-3000:]
+    assert "returning to the start pose" in log and "back at the start" in log
     assert 10.0 < report["robot_time_s"] < 150.0
     assert report["laser_mount"] == pytest.approx([-0.087, 0.0, 0.0], abs=1e-3)  # sim's tf
     grid = read_map(map_dir / "map.yaml")

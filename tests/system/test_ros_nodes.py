@@ -21,11 +21,22 @@ PROBE = textwrap.dedent(
     sys.path.append({SYSTEM_DIST!r})
     import rospy
     from geometry_msgs.msg import Twist
-    from nav_msgs.msg import Odometry, OccupancyGrid
-    seen = {{"cmd": 0, "moving_cmd": 0, "odom": [], "map": None}}
+    from nav_msgs.msg import MapMetaData, Odometry, OccupancyGrid
+    from nav_msgs.srv import GetMap
+    from std_msgs.msg import Bool, String
+    from std_srvs.srv import SetBool
+    seen = {{"cmd": 0, "moving_cmd": 0, "odom": [], "map": None, "paused_moving": 0,
+             "paused_cmd": 0, "resumed_moving": 0, "status": [], "meta": None}}
+    phase = ["run"]
     def on_cmd(m):
+        moving = int(abs(m.linear.x) > 0.01 or abs(m.angular.z) > 0.01)
         seen["cmd"] += 1
-        seen["moving_cmd"] += int(abs(m.linear.x) > 0.01 or abs(m.angular.z) > 0.01)
+        seen["moving_cmd"] += moving
+        if phase[0] == "paused":
+            seen["paused_cmd"] += 1
+            seen["paused_moving"] += moving
+        if phase[0] == "resumed":
+            seen["resumed_moving"] += moving
     def on_odom(m):
         seen["odom"].append((m.pose.pose.position.x, m.pose.pose.position.y))
     def on_map(m):
@@ -35,9 +46,22 @@ PROBE = textwrap.dedent(
     rospy.Subscriber("cmd_vel_mux/input/teleop", Twist, on_cmd)
     rospy.Subscriber("odom", Odometry, on_odom)
     rospy.Subscriber("map", OccupancyGrid, on_map)
-    t_end = time.time() + float(sys.argv[1])
+    rospy.Subscriber("map_metadata", MapMetaData, lambda m: seen.__setitem__("meta", m.width))
+    rospy.Subscriber("mazebot_explorer/status", String, lambda m: seen["status"].append(m.data))
+    resume = rospy.Publisher("mazebot_explorer/resume", Bool, queue_size=1, latch=True)
+    t0 = time.time()
+    t_end = t0 + float(sys.argv[1])
     while time.time() < t_end and not rospy.is_shutdown():
         time.sleep(0.1)
+        if phase[0] == "run" and time.time() > t0 + 12:
+            rospy.ServiceProxy("mazebot_explorer/pause", SetBool)(True)
+            time.sleep(0.5)  # the tick in flight
+            phase[0] = "paused"
+        elif phase[0] == "paused" and time.time() > t0 + 16:
+            resume.publish(Bool(data=True))
+            phase[0] = "resumed"
+    got = rospy.ServiceProxy("dynamic_map", GetMap)().map
+    seen["dynamic_map"] = {{"w": got.info.width, "frame": got.header.frame_id}}
     o = seen.pop("odom")
     seen["n_odom"] = len(o)
     seen["travel_m"] = max((math.hypot(x - o[0][0], y - o[0][1]) for x, y in o), default=0.0)
@@ -52,7 +76,8 @@ def test_explorer_drives_the_simulated_turtlebot_over_ros(roscore: dict, tmp_pat
     procs = [
         subprocess.Popen([*mazebot, "sim", "--seed", "4"], env=roscore, stdout=subprocess.PIPE,
                          stderr=subprocess.STDOUT, text=True),
-        subprocess.Popen([*mazebot, "explore", "--strategy", "frontier", "--mapper", "odom"],
+        subprocess.Popen([*mazebot, "explore", "--strategy", "frontier", "--mapper", "odom",
+                          "--map-dir", str(tmp_path / "map")],
                          env=roscore, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True),
     ]  # fmt: skip
     try:
@@ -70,3 +95,10 @@ def test_explorer_drives_the_simulated_turtlebot_over_ros(roscore: dict, tmp_pat
     assert seen["travel_m"] > 0.3  # and it moves
     assert seen["map"] is not None and seen["map"]["frame"] == "map"
     assert seen["map"]["free"] > 200 and seen["map"]["occ"] > 10
+    assert seen["meta"] == seen["map"]["w"] == seen["dynamic_map"]["w"]  # latched + GetMap
+    assert seen["dynamic_map"]["frame"] == "map"
+    # paused: it says so and sends only stops; resumed: it moves again
+    assert seen["paused_cmd"] > 20 and seen["paused_moving"] == 0
+    assert "paused" in seen["status"] and seen["status"][-1] != "paused"
+    assert seen["resumed_moving"] > 10
+    assert (tmp_path / "map" / "map.yaml").is_file()  # saved on shutdown

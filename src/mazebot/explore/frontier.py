@@ -27,6 +27,7 @@ import numpy as np
 from mazebot.explore.base import Observation, StrategyOutput
 from mazebot.explore.config import FrontierConfig
 from mazebot.explore.frontier_search import Frontier, SearchResult, search
+from mazebot.explore.pursuit import pursue
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Twist, wrap_angle
 
@@ -176,16 +177,8 @@ class FrontierExplorer:
         elif t_s - self.progress_t_s > c.progress_timeout_s:
             self._fail_goal(t_s)
             return Twist()
-        pts = np.asarray(self.path)
-        d = np.hypot(pts[:, 0] - p.x_m, pts[:, 1] - p.y_m)
-        k = int(np.argmin(d))
-        ahead = np.flatnonzero(d[k:] >= c.lookahead_m)
-        tx, ty = pts[k + ahead[0]] if len(ahead) else pts[-1]
-        err = wrap_angle(math.atan2(ty - p.y_m, tx - p.x_m) - p.yaw_rad)
-        if abs(err) > 0.7:
-            return Twist(0.0, math.copysign(c.turn_radps, err))
-        v = c.speed_mps * max(0.0, math.cos(err)) * min(1.0, d_goal / 0.4 + 0.3)
-        return Twist(v, float(np.clip(2.0 * err, -c.turn_radps, c.turn_radps)))
+        return pursue(self.path, p, d_goal, lookahead_m=c.lookahead_m, speed_mps=c.speed_mps,
+                      turn_radps=c.turn_radps)  # fmt: skip
 
     def _path_blocked(self) -> bool:
         if self.result is None or not self.path or self.mode != "go":

@@ -28,6 +28,7 @@ import numpy as np
 
 from mazebot.brain import Brain
 from mazebot.config import MazebotConfig, with_overrides
+from mazebot.explore.homing import ReturnHome
 from mazebot.msgs import BumperEvent, LaserScan, Odometry, Pose2D
 from mazebot.ros import convert
 from mazebot.ros.env import import_ros
@@ -86,6 +87,7 @@ class ExplorerNode:
         self.last_map_s, self.last_map_version = -1e9, -1
         self.last_plan_s = -1e9
         self.paused = False
+        self.homing = False  # driving back to the start (~return_home)
         self.ended: str | None = None
         self.ticks_ms: list[float] = []
         self.late_ticks = 0
@@ -203,15 +205,21 @@ class ExplorerNode:
                 self.ticks_ms.append(1e3 * (time.perf_counter() - t_work))
                 self.out.twist(d.twist.linear_x, d.twist.angular_z)
                 status = d.output.status
-                self.out.set_status(status)
+                self.out.set_status("returning" if self.homing and status != "done" else status)
             with self.lock:
                 self.map_odom = convert.map_to_odom(self.brain.pose, odom.pose)
             self._publish_map(odom.stamp_s, stamp)
             if d is not None and odom.stamp_s - self.last_plan_s >= PLAN_PERIOD_S:
                 self.last_plan_s = odom.stamp_s
                 self.out.plan(d.output.telemetry, stamp)
-            if status == "done":
-                self.rospy.loginfo("mazebot: the strategy reports the maze explored")
+            if status == "done" and self.s.return_home and not self.homing:
+                self.rospy.loginfo("mazebot: the maze is explored; returning to the start pose")
+                self.homing = True
+                self.brain.strategy = ReturnHome(self.config.strategies.frontier)
+                self.out.set_status("returning")
+            elif status == "done":
+                where = "back at the start" if self.homing else "the maze is explored"
+                self.rospy.loginfo(f"mazebot: {where}")
                 self._end_locked("done")
 
     def _publish_map(self, t_s: float, stamp: Any, force: bool = False) -> None:
@@ -271,6 +279,7 @@ class ExplorerNode:
             "mapper": self.s.mapper,
             "seed": self.s.seed,
             "laser_mount": None if mount is None else [mount.x_m, mount.y_m, mount.yaw_rad],
+            "returned_home": self.homing and reason == "done",
             "tick_work": tick_stats(self.ticks_ms),
             "late_ticks": self.late_ticks,
             "tick_work_ms": [round(v, 3) for v in self.ticks_ms],
