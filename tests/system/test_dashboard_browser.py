@@ -198,3 +198,49 @@ def test_replay_page_pauses_and_seeks(browser_page: Any, tmp_path: Path) -> None
         assert page.errors == []  # type: ignore[attr-defined]
     finally:
         bg.stop()
+
+
+def test_replay_page_shows_each_fault_and_the_governors_reaction(
+    browser_page: Any, tmp_path: Path
+) -> None:
+    from mazebot.config import MazebotConfig, with_overrides
+
+    page = browser_page
+    faults = tmp_path / "faults.yaml"
+    faults.write_text(
+        "version: 1\nfaults:\n"
+        "  - {kind: stuck_bumper, at_s: 3, duration_s: 6, bumper: left}\n"
+        "  - {kind: dropout, at_s: 12, duration_s: 2}\n"
+    )
+    cfg = with_overrides(MazebotConfig(), {"faults.file": str(faults)})
+    world = world_from_dict(BUMP_WORLD, "bump-test")
+    recorder = TelemetryRecorder(tmp_path / "run")
+    run_episode(RunSpec(world, cfg, "wander", "odom", seed=1, time_s=16.0), sinks=[recorder])
+    recorder.close()
+    bg = BackgroundServer(ReplayServer(read_telemetry(tmp_path / "run")).app, "127.0.0.1", 0)
+    bg.start()
+
+    def seek(t: float) -> None:
+        page.evaluate(
+            f"""() => {{ const s = document.getElementById("seek"); s.value = "{t}";
+                      s.dispatchEvent(new Event("input")); s.dispatchEvent(new Event("change")); }}"""
+        )
+        page.wait_for_function(f"() => Math.abs(window.__mazebot.t_s - {t}) < 0.11", timeout=10000)
+
+    try:
+        page.goto(bg.url)
+        page.wait_for_function("() => window.__mazebot.frames > 3", timeout=15000)
+        page.click("#play")  # pause
+        seek(6)
+        assert page.inner_text("#faults-preset") == "faults.yaml"
+        table = page.inner_text("#faults-table")
+        assert "stuck_bumper start" in table and "left bumper stuck for 6.0 s" in table
+        assert page.inner_text("#safety-state") in ("bumper", "bumper_stuck")
+        seek(13)
+        table = page.inner_text("#faults-table")
+        assert "stuck_bumper end" in table and "dropout start" in table
+        assert page.inner_text("#safety-state") == "stale_scan"
+        save_shot(page, "dashboard_faults.png")
+        assert page.errors == []  # type: ignore[attr-defined]
+    finally:
+        bg.stop()
