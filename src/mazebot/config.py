@@ -62,7 +62,8 @@ def _format_validation(source: str, err: ValidationError, model: type[BaseModel]
         return (
             f"{source}: unknown key '{loc}'{did_you_mean(key, names)}; allowed: {', '.join(names)}"
         )
-    return f"{source}: {loc}: {e['msg']}"
+    msg = str(e["msg"]).removeprefix("Value error, ")
+    return f"{source}: {loc}: {msg}"
 
 
 def config_from_dict(data: dict[str, Any], source: str = "config") -> MazebotConfig:

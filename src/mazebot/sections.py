@@ -8,7 +8,9 @@ component is constructed with the section(s) it reads (the tree is assembled in
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+MAX_GRID_CELLS = 4096  # a side of the mapper's grid: 4096² cells of float32 = 64 MB
 
 
 class Section(BaseModel):
@@ -32,7 +34,7 @@ class RobotConfig(Section):
 class LaserConfig(Section):
     """Kinect through depthimage_to_laserscan (turtlebot_bringup 3dsensor.launch)."""
 
-    beams: int = Field(640, ge=1)
+    beams: int = Field(640, ge=1, le=10_000)
     angle_min_rad: float = -0.5216
     angle_increment_rad: float = Field(0.0016367, gt=0)
     range_min_m: float = Field(0.45, ge=0)
@@ -71,3 +73,13 @@ class MapperConfig(Section):
     hit_log_odds: float = Field(0.9, gt=0)
     miss_log_odds: float = Field(0.4, gt=0)
     clamp_log_odds: float = Field(5.0, gt=0)
+
+    @model_validator(mode="after")
+    def _bounded_grid(self) -> MapperConfig:
+        cells = self.size_m / self.resolution_m
+        if cells > MAX_GRID_CELLS:
+            raise ValueError(
+                f"size_m / resolution_m = {cells:.0f} cells a side; at most {MAX_GRID_CELLS} "
+                "(a larger cell or a smaller map)"
+            )
+        return self

@@ -40,6 +40,26 @@ def test_import_gazebo_world(tmp_path: Path, shared_file: Callable[[str], Path])
     assert (w.width_m, w.height_m, len(w.obstacles)) == (5.85, 5.85, 33)
 
 
+def test_import_reports_each_model_left_out(tmp_path: Path) -> None:
+    src = Path(__file__).resolve().parents[1] / "data" / "small-maze.world"
+    r = run("world", "import", src, "-o", "small.yaml", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert all(line.startswith(f"mazebot: warning: {src}: ") for line in lines)
+    dropped = sorted(
+        line.removeprefix(f"mazebot: warning: {src}: ").split(": ")[0] for line in lines
+    )
+    assert dropped == [
+        "<include> model://sun",
+        "model 'box_outside'",
+        "model 'loose_box'",
+        "model 'statue' link 'link' collision 'c'",
+    ]
+    assert "wrote small.yaml: small-maze: 4 x 3 m, 1 boxes, 1 cylinders" in r.stdout
+    w = load_world(tmp_path / "small.yaml")
+    assert (len(w.obstacles), w.start is not None) == (2, True)
+
+
 @pytest.mark.parametrize(
     ("args", "expect"),
     [

@@ -12,7 +12,7 @@ from mazebot.errors import WorldError
 from mazebot.world.footprint import inside_arena, start_fits
 from mazebot.world.io import load_world, save_world
 from mazebot.world.model import Box, Cylinder, World
-from mazebot.world.sdf import load_sdf, parse_sdf
+from mazebot.world.sdf import import_sdf, import_sdf_text, load_sdf, parse_sdf
 
 # ---------------------------------------------------------------- the course's worlds (shared data)
 
@@ -86,6 +86,18 @@ def test_2021_positions(world_2021: World) -> None:
     # wall and is trimmed to the part inside the arena
     (small,) = near(world_2021, 0.195531 - ox, 0.0956, tol=3e-3)
     assert isinstance(small, Box) and small.length_m == pytest.approx(0.23 - 0.0392, abs=1e-3)
+
+
+def test_2021_import_notes_name_every_change(shared_file: Callable[[str], Path]) -> None:
+    notes = import_sdf(shared_file("worlds/gazebo/mie443-2021-world_practice.world")).notes
+    assert sorted(n.split(":")[0] for n in notes) == [
+        "model 'Untitled_small'",  # beyond the bottom wall
+        "model 'Untitled_small_clone_0'",  # trimmed
+        "model 'Untitled_small_clone_2'",  # trimmed
+        "model 'invisibleWall'",  # 0.2 m tall
+        "model 'shortBox_0_0'",  # not static
+        "model 'shortBox_0_0_0'",
+    ]
 
 
 def test_imported_worlds_are_valid_and_round_trip(
@@ -309,3 +321,55 @@ def test_bad_sdf_is_one_line_error(text: str, expect: str) -> None:
 def test_unreadable_sdf(tmp_path: Path) -> None:
     with pytest.raises(WorldError, match="cannot read the file"):
         load_sdf(tmp_path / "none.world")
+
+
+# ---------------------------------------------------------------- notes on what import changed
+
+
+def notes_of(body: str, state: str = "") -> tuple[str, ...]:
+    return import_sdf_text(sdf(body, state), "t.world").notes
+
+
+def test_no_notes_for_a_plain_maze() -> None:
+    ground = """<model name='ground_plane'><static>1</static><link name='link'>
+      <collision name='c'><geometry><plane><normal>0 0 1</normal></plane></geometry></collision>
+    </link></model>"""
+    assert notes_of(walls() + ground + box_model("b", 0.5, 0.25, 0.4, 0.2)) == ()
+
+
+def test_each_model_left_out_is_noted() -> None:
+    mesh = """<model name='statue'><static>1</static><link name='l'><collision name='c'>
+      <geometry><mesh><uri>model://statue/m.dae</uri></mesh></geometry></collision></link></model>"""
+    flat = box_model("rug", 0.0, 0.0, 0.5, 0.5).replace("0.5 0.5 0.5", "0.5 0.5 0.005")
+    body = (
+        walls()
+        + "<include><uri>model://sun</uri></include>"
+        + box_model("loose", 0.5, 0.25, 0.4, 0.2, static=False)
+        + box_model("far", 5.0, 0.0, 0.3, 0.3)
+        + mesh
+        + flat
+    )
+    notes = notes_of(body)
+    assert len(notes) == 5 and all("\n" not in n for n in notes)
+    assert "<include> model://sun: included models are not read; left out" in notes
+    assert "model 'loose': not static (Gazebo may move it); left out" in notes
+    assert "model 'far': outside the walls; left out" in notes
+    assert any(n.startswith("model 'statue'") and "<mesh>" in n for n in notes)
+    assert any(n.startswith("model 'rug'") and "under 1 cm" in n for n in notes)
+
+
+def test_changes_are_noted_trim_low_gap_and_start() -> None:
+    low = (
+        box_model("kerb", -1.0, 0.0, 0.5, 0.2)
+        .replace("<pose>-1.0 0.0 0.25 0 0 0.0</pose>", "<pose>-1.0 0.0 0.1 0 0 0.0</pose>")
+        .replace("0.5 0.2 0.5", "0.5 0.2 0.2")
+    )
+    poking = box_model("poke", 1.9, 0.0, 0.4, 0.2)  # 0.1 m into the right wall
+    robot = "<model name='mobile_base'><pose>-1.0 0.0 0 0 0 0</pose></model>"  # on the kerb
+    gap = walls().replace("4.2 0.1 0.5", "3.0 0.1 0.5", 1)  # the bottom wall 3 of 4 m
+    w, notes = (lambda r: (r.world, r.notes))(import_sdf_text(sdf(gap + low + poking + robot), "t"))
+    assert w.start is None and len(w.obstacles) == 2
+    assert "model 'poke': reaches into a wall; trimmed to the part inside" in notes
+    assert any(n.startswith("model 'kerb': 0.20 m tall, kept as a full-height") for n in notes)
+    assert any(n.startswith("walls: the bottom walls cover 3.00 of 4.00 m") for n in notes)
+    assert any(n.startswith("robot: its start (1, 1.5) is not free space") for n in notes)

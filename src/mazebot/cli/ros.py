@@ -14,6 +14,7 @@ from typing import Annotated
 import typer
 
 from mazebot.config import load_config
+from mazebot.plugins import DEFAULT_MAPPER, DEFAULT_STRATEGY, strategy_names
 
 ROS_ARGS = {"allow_extra_args": True, "ignore_unknown_options": True}
 
@@ -37,9 +38,14 @@ def register(app: typer.Typer) -> None:
     def explore(
         ctx: typer.Context,
         strategy: Annotated[
-            str | None, typer.Option(help="frontier | grid | wall | wander (~strategy)")
+            str | None,
+            typer.Option(
+                help=" | ".join(strategy_names()) + " (~strategy)", show_default=DEFAULT_STRATEGY
+            ),
         ] = None,
-        mapper: Annotated[str | None, typer.Option(help="slam | odom (~mapper)")] = None,
+        mapper: Annotated[
+            str | None, typer.Option(help="slam | odom (~mapper)", show_default=DEFAULT_MAPPER)
+        ] = None,
         seed: Annotated[
             int, typer.Option(help="seed of the strategy's and mapper's randomness (~seed)")
         ] = 0,
@@ -48,12 +54,17 @@ def register(app: typer.Typer) -> None:
         ] = "map",
         time_limit: Annotated[
             float | None,
-            typer.Option(help="s of robot time, then stop and save; 0: none (~time_limit)"),
+            typer.Option(
+                help="s of robot time, then stop and save; 0: none (~time_limit)",
+                show_default="contest.time_limit_s, 480",
+            ),
         ] = None,
         return_home: Annotated[
             bool, typer.Option(help="drive back to the start when done (~return_home)")
         ] = False,
-        config: Annotated[Path | None, typer.Option(help="YAML config file")] = None,
+        config: Annotated[
+            Path | None, typer.Option(help="YAML config file", show_default="built-in settings")
+        ] = None,
     ) -> None:
         """Explore with a real (or Gazebo, or `mazebot ros sim`) TurtleBot 2: gmapping + explore_lite."""
         from mazebot.cli.run import check_names
@@ -73,10 +84,18 @@ def register(app: typer.Typer) -> None:
     @ros_app.command("sim", context_settings=ROS_ARGS)
     def sim(
         ctx: typer.Context,
-        world: Annotated[Path | None, typer.Option(help="world file (.yaml or .world)")] = None,
+        world: Annotated[
+            Path | None,
+            typer.Option(
+                help="world file (.yaml or .world)",
+                show_default="a random contest maze from --seed",
+            ),
+        ] = None,
         seed: Annotated[int, typer.Option(help="maze, start and noise seed")] = 0,
         speed: Annotated[float, typer.Option(help="robot seconds per wall second")] = 1.0,
-        config: Annotated[Path | None, typer.Option(help="YAML config file")] = None,
+        config: Annotated[
+            Path | None, typer.Option(help="YAML config file", show_default="built-in settings")
+        ] = None,
     ) -> None:
         """A simulated TurtleBot 2 (odom, scan, bumper, tf, /clock) driven by cmd_vel."""
         from mazebot.errors import ConfigError

@@ -19,11 +19,24 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from mazebot.config import MazebotConfig, load_config, with_overrides
 from mazebot.errors import ConfigError
 from mazebot.msgs import Pose2D
-from mazebot.plugins import DEFAULT_MAPPER, DEFAULT_STRATEGY, check_mapper, check_strategy
+from mazebot.plugins import (
+    DEFAULT_MAPPER,
+    DEFAULT_STRATEGY,
+    check_mapper,
+    check_strategy,
+    mapper_names,
+    strategy_names,
+)
 from mazebot.runner import Episode, RunResult, RunSpec, run_episode
 from mazebot.world.resolve import resolve_world as resolve_world
 
 console = Console()
+END_REASONS = {
+    "time": "time limit reached",
+    "done": "maze explored (the strategy is done)",
+    "interrupted": "interrupted (Ctrl-C)",
+    "stopped": "stopped",
+}
 
 
 def parse_start(text: str | None) -> Pose2D | None:
@@ -101,6 +114,24 @@ def default_out(seed: int) -> Path:
     return Path("runs") / f"{stamp}-{seed}"
 
 
+def check_out_dir(out: Path, force: bool) -> None:
+    """Refuse, before anything runs or is written, an --out that is a file or already holds an
+    earlier run (unless --force); create the directory."""
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out: {out} is a file; give a directory (a new one is created)")
+    if out.is_dir() and any(out.iterdir()) and not force:
+        raise ConfigError(
+            f"--out: {out} already holds files (an earlier run?); give a new directory, "
+            "or pass --force to overwrite"
+        )
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise ConfigError(
+            f"--out: cannot create {out} ({err.strerror or err}); give a writable directory"
+        ) from None
+
+
 def execute(
     spec: RunSpec,
     out: Path,
@@ -138,7 +169,7 @@ def execute(
     m = result.measures
     if not quiet:
         console.print(
-            f"{result.end_reason}: coverage {m['coverage']:.3f}, wall recall {m['wall_recall']:.3f}, "
+            f"{END_REASONS.get(result.end_reason, result.end_reason)}: coverage {m['coverage']:.3f}, wall recall {m['wall_recall']:.3f}, "
             f"precision {m['wall_precision']:.3f}, collisions {m['collisions']}, "
             f"violations {m['violations']}, ATE {m['ate_m']:.3f} m, "
             f"{result.wall_time_s:.1f} s wall"
@@ -162,24 +193,60 @@ def register(app: typer.Typer) -> None:
     @app.command("run")
     def run_cmd(
         world: Annotated[
-            Path | None, typer.Option(help="world file (.yaml or Gazebo .world)")
+            Path | None,
+            typer.Option(
+                help="world file (.yaml or Gazebo .world)",
+                show_default="a random contest maze from --seed",
+            ),
         ] = None,
-        seed: Annotated[int | None, typer.Option(help="seed: random maze, start and noise")] = None,
-        start: Annotated[str | None, typer.Option(help="start pose 'x,y,yaw_deg'")] = None,
-        strategy: Annotated[str | None, typer.Option(help="grid | wall | wander | ...")] = None,
-        mapper: Annotated[str | None, typer.Option(help="slam | odom | truth")] = None,
+        seed: Annotated[
+            int | None,
+            typer.Option(help="seed: random maze, start and noise", show_default="a fresh one"),
+        ] = None,
+        start: Annotated[
+            str | None,
+            typer.Option(
+                help="start pose 'x,y,yaw_deg'",
+                show_default="the world's, else a random free place",
+            ),
+        ] = None,
+        strategy: Annotated[
+            str | None,
+            typer.Option(help=" | ".join(strategy_names()), show_default=DEFAULT_STRATEGY),
+        ] = None,
+        mapper: Annotated[
+            str | None,
+            typer.Option(help=" | ".join(mapper_names()), show_default=DEFAULT_MAPPER),
+        ] = None,
         time: Annotated[
             float | None,
-            typer.Option("--time", help="robot seconds (overrides contest.time_limit_s, 480)"),
+            typer.Option(
+                "--time",
+                help="robot seconds (overrides contest.time_limit_s)",
+                show_default="contest.time_limit_s, 480",
+            ),
         ] = None,
-        out: Annotated[Path | None, typer.Option(help="output directory")] = None,
+        out: Annotated[
+            Path | None,
+            typer.Option(help="output directory", show_default="runs/<date-time>-<seed>"),
+        ] = None,
         realtime: Annotated[bool, typer.Option(help="pace the run at real time")] = False,
-        config: Annotated[Path | None, typer.Option(help="YAML config file")] = None,
+        config: Annotated[
+            Path | None, typer.Option(help="YAML config file", show_default="built-in settings")
+        ] = None,
         live: Annotated[bool, typer.Option(help="serve the live dashboard")] = False,
         host: Annotated[str, typer.Option(help="dashboard bind address")] = "127.0.0.1",
         port: Annotated[int, typer.Option(help="dashboard port")] = 8765,
         speed: Annotated[str, typer.Option(help="pace factor with --live: 1, 4, ... or max")] = "1",
-        quiet: Annotated[bool, typer.Option(help="no progress bar")] = False,
+        quiet: Annotated[
+            bool,
+            typer.Option(
+                help="only the first line (seed, world, output): no progress bar, no summary"
+            ),
+        ] = False,
+        force: Annotated[
+            bool, typer.Option(help="write into an --out directory that holds files")
+        ] = False,
         bag: Annotated[
             Path | None, typer.Option(help="also write the run as a ROS 1 bag to this file")
         ] = None,
@@ -194,6 +261,7 @@ def register(app: typer.Typer) -> None:
         """Explore a maze in the simulator and write the map and the measures."""
         spec = build_spec(world, seed, strategy, mapper, time, config, start, faults)
         out_dir = out or default_out(spec.seed)
+        check_out_dir(out_dir, force)
         sinks: list[Any] = []
         pace = 1.0 if realtime else 0.0
         if live:

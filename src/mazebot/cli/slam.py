@@ -55,15 +55,28 @@ def _png(grid) -> bytes:
 def slam_cmd(
     file: Path = typer.Argument(..., help="ROS 1 bag (/scan + /odom) or CARMEN log."),
     out: Path = typer.Option(Path("slam-out"), "--out", help="Output directory."),
-    relations: Path | None = typer.Option(None, "--relations", help="Kümmerle relations file."),
+    relations: Path | None = typer.Option(
+        None, "--relations", help="Kümmerle relations file.", show_default="none: no error measured"
+    ),
     particles: int | None = typer.Option(
-        None, "--particles", min=1, help="Particles (default: config)."
+        None,
+        "--particles",
+        min=1,
+        help="Particles.",
+        show_default="slam.particles of the config, 60",
     ),
     scan_topic: str = typer.Option("/scan", "--scan-topic", help="LaserScan topic of the bag."),
     odom_topic: str = typer.Option("/odom", "--odom-topic", help="Odometry topic of the bag."),
-    config: Path | None = typer.Option(None, "--config", help="YAML config (section 'slam:')."),
+    config: Path | None = typer.Option(
+        None, "--config", help="YAML config (section 'slam:').", show_default="built-in settings"
+    ),
     seed: int = typer.Option(1, "--seed", help="Seed of the filter's random draws."),
-    quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
+    quiet: bool = typer.Option(
+        False,
+        "--quiet",
+        help="No progress bar (the summary lines still print).",
+        show_default="off",
+    ),
 ) -> None:
     """Map a recorded log with mazebot's particle-filter SLAM."""
     from rich.console import Console

@@ -47,7 +47,9 @@ def random_cmd(
         ..., "--seed", help="Seed of the maze; the same seed gives the same file."
     ),
     output: Path = typer.Option(..., "-o", "--output", help="World file to write (YAML)."),
-    png: Path | None = typer.Option(None, "--png", help="Also draw the maze into this PNG."),
+    png: Path | None = typer.Option(
+        None, "--png", help="Also draw the maze into this PNG.", show_default="no picture"
+    ),
 ) -> None:
     """Draw a random 4.87 x 4.87 m contest maze with a reachable start."""
     from mazebot.world.random_maze import random_world
@@ -66,12 +68,15 @@ def import_cmd(
     source: Path = typer.Argument(..., help="Gazebo .world (SDF) file."),
     output: Path = typer.Option(..., "-o", "--output", help="World file to write (YAML)."),
 ) -> None:
-    """Convert a Gazebo .world file into a version-1 world file."""
-    from mazebot.world.sdf import load_sdf
+    """Convert a Gazebo .world file into a version-1 world file (README: "Importing Gazebo
+    worlds"); every model left out or changed is reported on stderr, one line each."""
+    from mazebot.world.sdf import import_sdf
 
-    world = load_sdf(source)
-    save_world(world, _yaml_output(output))
-    typer.echo(f"wrote {output}: {_summary(world)}")
+    imported = import_sdf(source)
+    save_world(imported.world, _yaml_output(output))
+    for note in imported.notes:
+        typer.echo(f"mazebot: warning: {source}: {note}", err=True)
+    typer.echo(f"wrote {output}: {_summary(imported.world)}")
 
 
 @world_app.command("show")

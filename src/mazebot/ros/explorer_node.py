@@ -31,7 +31,7 @@ from mazebot.config import MazebotConfig, with_overrides
 from mazebot.explore.homing import ReturnHome
 from mazebot.msgs import BumperEvent, LaserScan, Odometry, Pose2D
 from mazebot.ros import convert
-from mazebot.ros.env import import_ros
+from mazebot.ros.env import import_ros, wait_for_master
 from mazebot.ros.kobuki import bumper_event_class
 from mazebot.ros.outputs import Outputs
 from mazebot.ros.params import ExploreSettings
@@ -293,6 +293,7 @@ def run_explorer(config: MazebotConfig, settings: ExploreSettings, argv: list[st
     from mazebot.ros.params import read_settings
 
     rospy = import_ros()
+    wait_for_master(argv)
     rospy.init_node("mazebot_explorer", argv=argv, disable_signals=False)
     settings = read_settings(rospy.get_param, settings)
     check_names(settings.strategy, settings.mapper)

@@ -24,7 +24,7 @@ from mazebot.msgs import Pose2D, Twist
 from mazebot.plugins import simulator_sections
 from mazebot.record.run_bag import BAG_EPOCH_S, BASE_FRAME, LASER_FRAME, ODOM_FRAME
 from mazebot.ros import convert
-from mazebot.ros.env import import_ros
+from mazebot.ros.env import import_ros, wait_for_master
 from mazebot.ros.explorer_node import TOPICS
 from mazebot.ros.kobuki import bumper_event_class
 from mazebot.sim.simulator import Simulator
@@ -113,6 +113,7 @@ class SimNode:
 
 def run_sim(world: World, config: MazebotConfig, seed: int, speed: float, argv: list[str]) -> None:
     rospy = import_ros()
+    wait_for_master(argv)
     rospy.init_node("mazebot_sim", argv=argv)
     node = SimNode(world, config, seed, speed)
     clock = "publishing /clock" if node.sim_time else "wall clock (set /use_sim_time for /clock)"

@@ -13,6 +13,8 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+MAX_TILES_A_SIDE = 512  # of the map a particle may cover: its tile table is this squared
+
 
 class FilterConfig(BaseModel):
     """One particle filter's settings (`ParticleFilter`, `run_log`); the offline defaults."""
@@ -142,6 +144,16 @@ class FilterConfig(BaseModel):
     resample_threshold: float = Field(
         0.5, gt=0, le=1, description="resample when N_eff < this × particles"
     )
+
+    @model_validator(mode="after")
+    def _bounded_maps(self) -> FilterConfig:
+        tiles = self.map_extent_m / (self.resolution_m * self.tile_cells)
+        if tiles > MAX_TILES_A_SIDE:
+            raise ValueError(
+                f"map_extent_m / (resolution_m × tile_cells) = {tiles:.0f} tiles a side; at most "
+                f"{MAX_TILES_A_SIDE} (a larger cell or tile, or a smaller extent)"
+            )
+        return self
 
 
 # The live mapper's settings where they differ from the offline ones, measured in the simulator

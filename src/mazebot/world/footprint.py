@@ -49,3 +49,19 @@ def start_clearance_m(world: World, start: Pose2D) -> float:
 def start_fits(world: World, start: Pose2D, radius_m: float = ROBOT_RADIUS_M) -> bool:
     """True when a robot disc of `radius_m` at the start overlaps no obstacle and no wall."""
     return start_clearance_m(world, start) >= radius_m - FOOTPRINT_TOL_M
+
+
+def start_problem(world: World, start: Pose2D, radius_m: float = ROBOT_RADIUS_M) -> str | None:
+    """Why the robot cannot start there (for a one-line error), or None when it can."""
+    w, h = world.width_m, world.height_m
+    if not (0.0 < start.x_m < w and 0.0 < start.y_m < h):
+        return (
+            f"({start.x_m:g}, {start.y_m:g}) is outside the arena, which spans "
+            f"[0, {w:g}] x [0, {h:g}] m"
+        )
+    if not start_fits(world, start, radius_m):
+        return (
+            f"the robot (radius {radius_m:g} m) at ({start.x_m:g}, {start.y_m:g}) overlaps "
+            "an obstacle or a wall"
+        )
+    return None

@@ -3,7 +3,8 @@
 Guarantees:
 - `load_world` returns a valid `World` or raises `WorldError` whose message is one line naming the
   file, the key, what is wrong and what is allowed. Valid means: every size is positive, every
-  obstacle's footprint lies inside [0, width] × [0, height], and the start pose (when given) leaves
+  obstacle's footprint lies inside [0, width] × [0, height], no side exceeds `MAX_ARENA_M`
+  (every map and measure grid follows the arena's size), and the start pose (when given) leaves
   the robot disc (radius `radius_m`, by default the config's `robot.radius_m`) clear of every obstacle and wall.
 - `save_world` writes version 1 through a temporary file and `os.replace`, so a reader never sees
   a half-written file; `load_world(save_world(w))` equals `w` exactly (floats are written with
@@ -24,8 +25,16 @@ import yaml
 from mazebot.atomic import atomic_write_bytes
 from mazebot.errors import WorldError, did_you_mean
 from mazebot.msgs import Pose2D, wrap_angle
-from mazebot.world.footprint import arena_overflow_m, inside_arena, start_fits
-from mazebot.world.model import ROBOT_RADIUS_M, Box, Cylinder, Obstacle, World, pose_from_deg
+from mazebot.world.footprint import arena_overflow_m, inside_arena, start_problem
+from mazebot.world.model import (
+    MAX_ARENA_M,
+    ROBOT_RADIUS_M,
+    Box,
+    Cylinder,
+    Obstacle,
+    World,
+    pose_from_deg,
+)
 
 WORLD_VERSION = 1
 SDF_SUFFIXES = (".world", ".sdf")
@@ -140,6 +149,14 @@ def world_from_dict(data: Any, source: str, radius_m: float = ROBOT_RADIUS_M) ->
     _check_keys(source, "arena.", arena, _ARENA_KEYS)
     width = _number(source, "arena.width", arena["width"], positive=True)
     height = _number(source, "arena.height", arena["height"], positive=True)
+    for key, side in (("width", width), ("height", height)):
+        if side > MAX_ARENA_M:
+            raise _fail(
+                source,
+                f"arena.{key}",
+                f"{side:g} m is larger than mazebot simulates",
+                f"at most {MAX_ARENA_M:g} m a side (the contest arena is 4.87 m)",
+            )
     raw_obstacles = top.get("obstacles", [])
     if raw_obstacles is None:
         raw_obstacles = []
@@ -157,13 +174,9 @@ def world_from_dict(data: Any, source: str, radius_m: float = ROBOT_RADIUS_M) ->
     world = World(width, height, obstacles, None, name)
     if top.get("start") is not None:
         start = _start(source, top["start"])
-        if not start_fits(world, start, radius_m):
-            raise _fail(
-                source,
-                "start",
-                f"the robot (radius {radius_m:g} m) at ({start.x_m:g}, {start.y_m:g}) overlaps an obstacle or a wall",
-                "move the start to free space or remove it",
-            )
+        problem = start_problem(world, start, radius_m)
+        if problem is not None:
+            raise _fail(source, "start", problem, "move the start to free space or remove it")
         world = world.with_start(start)
     return world
 

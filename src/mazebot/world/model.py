@@ -26,6 +26,9 @@ def pose_from_deg(x_m: float, y_m: float, yaw_deg: float) -> Pose2D:
     return Pose2D(float(x_m), float(y_m), wrap_angle(math.radians(yaw_deg)))
 
 
+MAX_ARENA_M = 50.0  # a side; the contest's is 4.87 m, the course's Gazebo worlds up to 5.85 m
+
+
 @dataclass(frozen=True, slots=True)
 class Box:
     """A box: centre (x, y), `length_m` along its yaw, `width_m` across it."""

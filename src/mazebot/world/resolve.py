@@ -46,12 +46,12 @@ def resolve_world(
     else:
         world = load_world(world_path, radius_m)
     if start is not None:
-        from mazebot.world.footprint import start_fits
+        from mazebot.world.footprint import start_problem
 
-        if not start_fits(world, start, radius_m):
+        problem = start_problem(world, start, radius_m)
+        if problem is not None:
             raise WorldError(
-                f"--start: the robot (radius {radius_m:g} m) at ({start.x_m}, {start.y_m}) "
-                f"overlaps an obstacle or a wall of {world.name}; pick a free place"
+                f"--start: {problem} (world {world.name}); pick a free place inside it"
             )
         return world.with_start(start)
     return with_seeded_start(world, seed, radius_m, world_path)

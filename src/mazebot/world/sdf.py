@@ -12,6 +12,10 @@ Guarantees (see `load_sdf`):
   lower-left inner corner is (0, 0); the walls themselves are not obstacles;
 - non-static models are skipped, except that a TurtleBot (`mobile_base`, `turtlebot`, `kobuki`)
   gives the start pose (dropped if the robot disc would overlap an obstacle there);
+- `<include>`d models and geometry other than box, cylinder and sphere (meshes, planes, …) are
+  not read; shapes under 1 cm tall or with their bottom above the robot are left out;
+- `import_sdf` also returns one note per model left out or changed (here and in `sdf_arena`:
+  beyond the walls, trimmed, low, gaps in the walls), for `mazebot world import` to report;
 - a bad file raises `WorldError` with one line naming the file, the element and the fix.
 """
 
@@ -21,7 +25,7 @@ import math
 import os
 import re
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +37,14 @@ from mazebot.world.sdf_arena import Footprint, build_world
 ROBOT_MODEL = re.compile(r"mobile_base|turtlebot|kobuki", re.IGNORECASE)
 MIN_HEIGHT_M = 0.01  # shapes lower than this are floor decoration, not obstacles
 MAX_BOTTOM_M = 0.45  # shapes whose bottom is higher than the robot's top do not block it
+
+
+@dataclass(frozen=True, slots=True)
+class SdfImport:
+    """An imported world and one line per model left out or changed on the way."""
+
+    world: World
+    notes: tuple[str, ...]
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -72,6 +84,14 @@ class _Reader:
         self.footprints: list[Footprint] = []
         self.robot: Pose3 | None = None
         self.skipped_includes = 0
+        self.notes: list[str] = []
+        self.model_name = ""  # "model 'a'" (nested: "model 'a' model 'b'"), for the notes
+
+    def includes(self, parent: ET.Element, where: str) -> None:
+        for inc in parent.findall("include"):
+            self.skipped_includes += 1
+            uri = (inc.findtext("uri") or "?").strip()
+            self.notes.append(f"{where}<include> {uri}: included models are not read; left out")
 
     def fail(self, where: str, problem: str, fix: str) -> WorldError:
         return WorldError(f"{self.source}: {where}: {problem}; {fix}")
@@ -122,6 +142,8 @@ class _Reader:
         if not static:
             if self.robot is None and parent_is_world and ROBOT_MODEL.search(name):
                 self.robot = pose
+            elif el.find("link/collision") is not None or el.find("model") is not None:
+                self.notes.append(f"{where}: not static (Gazebo may move it); left out")
             return
         link_states = {s.get("name"): s for s in state.findall("link")} if state is not None else {}
         for link in el.findall("link"):
@@ -134,7 +156,7 @@ class _Reader:
             for col in link.findall("collision"):
                 cwhere = f"{lwhere} collision '{col.get('name', '?')}'"
                 cpose = lpose.compose(self.pose(col, cwhere) or Pose3.identity())
-                self.geometry(col.find("geometry"), cpose, scale, cwhere)
+                self.geometry(col.find("geometry"), cpose, scale, cwhere, where)
         nested_states = (
             {s.get("name"): s for s in state.findall("model")} if state is not None else {}
         )
@@ -142,12 +164,20 @@ class _Reader:
             self.model(
                 child, pose, nested_states.get(child.get("name")), static, scale, f"{where} "
             )
-        self.skipped_includes += len(el.findall("include"))
+        self.includes(el, f"{where} ")
 
-    def geometry(self, geom: ET.Element | None, pose: Pose3, scale: np.ndarray, where: str) -> None:
+    def geometry(
+        self, geom: ET.Element | None, pose: Pose3, scale: np.ndarray, where: str, model: str
+    ) -> None:
         if geom is None:
             return
         box, cyl, sph = geom.find("box"), geom.find("cylinder"), geom.find("sphere")
+        if box is None and cyl is None and sph is None:
+            kinds = [f"<{g.tag}>" for g in geom if g.tag != "plane"]  # a plane: the ground
+            if kinds:
+                self.notes.append(f"{where}: {', '.join(kinds)} geometry is not read; left out")
+            return
+        self.model_name = model
         if box is not None:
             size_el = box.find("size")
             if size_el is None:
@@ -179,9 +209,13 @@ class _Reader:
             raise self.fail(
                 where, "a collision shape has a non-positive size", "give positive sizes"
             )
-        if fp.z_max_m - fp.z_min_m < MIN_HEIGHT_M or fp.z_min_m > MAX_BOTTOM_M:
+        if fp.z_max_m - fp.z_min_m < MIN_HEIGHT_M:
+            self.notes.append(f"{where}: under {MIN_HEIGHT_M * 100:g} cm tall (floor); left out")
             return
-        self.footprints.append(fp)
+        if fp.z_min_m > MAX_BOTTOM_M:
+            self.notes.append(f"{where}: its bottom is above the robot; left out")
+            return
+        self.footprints.append(replace(fp, model=self.model_name))
 
 
 def _box_footprint(pose: Pose3, size: np.ndarray) -> Footprint:
@@ -243,6 +277,11 @@ def _truthy(el: ET.Element | None) -> bool:
 
 def parse_sdf(text: bytes | str, source: str, radius_m: float = ROBOT_RADIUS_M) -> World:
     """Build a `World` from SDF text; `source` names the file in error messages."""
+    return import_sdf_text(text, source, radius_m).world
+
+
+def import_sdf_text(text: bytes | str, source: str, radius_m: float = ROBOT_RADIUS_M) -> SdfImport:
+    """The world of SDF text and the notes on what was left out or changed."""
     try:
         root = ET.fromstring(text)
     except ET.ParseError as err:
@@ -273,7 +312,7 @@ def parse_sdf(text: bytes | str, source: str, radius_m: float = ROBOT_RADIUS_M) 
             continue
         seen.add(name)
         reader.model(el, Pose3.identity(), state_models.get(name), False, np.ones(3), "")
-    reader.skipped_includes += len(world_el.findall("include"))
+    reader.includes(world_el, "")
     robot = None
     if reader.robot is not None:
         r = reader.robot.rot
@@ -282,7 +321,7 @@ def parse_sdf(text: bytes | str, source: str, radius_m: float = ROBOT_RADIUS_M) 
             float(reader.robot.t_m[1]),
             math.atan2(r[1, 0], r[0, 0]),
         )
-    return build_world(
+    world, notes = build_world(
         reader.footprints,
         robot,
         source,
@@ -290,10 +329,16 @@ def parse_sdf(text: bytes | str, source: str, radius_m: float = ROBOT_RADIUS_M) 
         reader.skipped_includes,
         radius_m,
     )
+    return SdfImport(world, tuple(dict.fromkeys([*reader.notes, *notes])))
 
 
 def load_sdf(path: str | os.PathLike[str], radius_m: float = ROBOT_RADIUS_M) -> World:
     """Load a Gazebo `.world` (SDF) file as a `World`; see the module guarantees."""
+    return import_sdf(path, radius_m).world
+
+
+def import_sdf(path: str | os.PathLike[str], radius_m: float = ROBOT_RADIUS_M) -> SdfImport:
+    """Load a Gazebo `.world` file: the world and the notes on what was left out or changed."""
     source = str(path)
     try:
         data = Path(source).read_bytes()
@@ -301,4 +346,4 @@ def load_sdf(path: str | os.PathLike[str], radius_m: float = ROBOT_RADIUS_M) -> 
         raise WorldError(
             f"{source}: (file): cannot read the file ({err.strerror or err}); give the path of a readable Gazebo .world file"
         ) from None
-    return parse_sdf(data, source, radius_m)
+    return import_sdf_text(data, source, radius_m)

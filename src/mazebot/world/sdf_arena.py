@@ -10,24 +10,36 @@ Pure geometry, no I/O. Rules:
   `THIN_M` deep inside) is dropped (the walls themselves, models beyond the walls); what pokes
   out of the arena is trimmed, boxes along their length or width, cylinders by radius, so every
   obstacle lies inside [0, width] × [0, height];
-- numbers are rounded (0.1 mm, 0.001°) before the final checks.
+- numbers are rounded (0.1 mm, 0.001°) before the final checks;
+- `build_world` also returns one note per change a user should know of: a model left out beyond
+  the walls, a model trimmed at a wall, an obstacle lower than `LOW_M` kept at full height, gaps
+  in the walls closed, a robot start dropped.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from mazebot.errors import WorldError
 from mazebot.msgs import Pose2D
 from mazebot.world.footprint import inside_arena, start_fits
-from mazebot.world.model import ROBOT_RADIUS_M, Box, Cylinder, Obstacle, World, pose_from_deg
+from mazebot.world.model import (
+    MAX_ARENA_M,
+    ROBOT_RADIUS_M,
+    Box,
+    Cylinder,
+    Obstacle,
+    World,
+    pose_from_deg,
+)
 
 WALL_MIN_LENGTH_M = 1.0
 WALL_MIN_ASPECT = 4.0
 WALL_EDGE_TOL_M = 0.1
 AXIS_TOL_RAD = math.radians(2.0)
 THIN_M = 0.01
+LOW_M = 0.3  # obstacles lower than this are noted: the maze treats them as full height
 _MARGINS_M = (2e-4, 1e-3, 5e-3)
 
 
@@ -47,6 +59,7 @@ class Footprint:
     yaw_rad: float
     z_min_m: float
     z_max_m: float
+    model: str = ""  # "model 'name'": where it came from, for the notes
 
 
 def _polygon(fp: Footprint) -> list[tuple[float, float]]:
@@ -100,9 +113,7 @@ def _area(poly: list[tuple[float, float]]) -> float:
 def _transform(fp: Footprint, theta: float, ox: float, oy: float) -> Footprint:
     c, s = math.cos(theta), math.sin(theta)
     x, y = c * fp.x_m + s * fp.y_m - ox, -s * fp.x_m + c * fp.y_m - oy
-    return Footprint(
-        fp.kind, x, y, fp.size_a_m, fp.size_b_m, fp.yaw_rad - theta, fp.z_min_m, fp.z_max_m
-    )
+    return replace(fp, x_m=x, y_m=y, yaw_rad=fp.yaw_rad - theta)
 
 
 def _axis_offset(yaw: float) -> float:
@@ -111,7 +122,7 @@ def _axis_offset(yaw: float) -> float:
 
 
 def _arena(
-    fps: list[Footprint], source: str, skipped: int
+    fps: list[Footprint], source: str, skipped: int, notes: list[str]
 ) -> tuple[float, float, float, float, float]:
     """(theta, x0, y0, x1, y1): arena orientation and inner rectangle in the rotated frame."""
     inc = f" ({skipped} <include>d models were not read)" if skipped else ""
@@ -165,6 +176,11 @@ def _arena(
         if covered < 0.5 * (hi - lo):
             raise WorldError(
                 f"{source}: walls: the {side} walls cover only {covered:.2f} of {hi - lo:.2f} m{inc}; {fix}"
+            )
+        if covered < hi - lo - THIN_M:
+            notes.append(
+                f"walls: the {side} walls cover {covered:.2f} of {hi - lo:.2f} m; "
+                "the gaps are closed (the arena is the whole rectangle)"
             )
     return theta, x0, y0, x1, y1
 
@@ -228,7 +244,7 @@ def _trim_box(fp: Footprint, w: float, h: float, margin: float) -> Footprint | N
     (s0, s1), (t0, t1) = max(options, key=lambda o: (o[0][1] - o[0][0]) * (o[1][1] - o[1][0]))
     sm, tm = (s0 + s1) / 2, (t0 + t1) / 2
     x, y = fp.x_m + sm * u[0] + tm * v[0], fp.y_m + sm * u[1] + tm * v[1]
-    return Footprint("box", x, y, s1 - s0, t1 - t0, fp.yaw_rad, fp.z_min_m, fp.z_max_m)
+    return replace(fp, x_m=x, y_m=y, size_a_m=s1 - s0, size_b_m=t1 - t0)
 
 
 def _rounded(fp: Footprint) -> Obstacle:
@@ -262,9 +278,7 @@ def _obstacle(fp: Footprint, w: float, h: float) -> Obstacle | None:
             )
             if r <= THIN_M:
                 return None
-            cut: Footprint | None = Footprint(
-                fp.kind, fp.x_m, fp.y_m, r, r, 0.0, fp.z_min_m, fp.z_max_m
-            )
+            cut: Footprint | None = replace(fp, size_a_m=r, size_b_m=r, yaw_rad=0.0)
         else:
             cut = _trim_box(fp, w, h, margin)
         if cut is None:
@@ -282,23 +296,37 @@ def build_world(
     name: str,
     skipped_includes: int = 0,
     radius_m: float = ROBOT_RADIUS_M,
-) -> World:
-    """The arena, obstacles and start pose of a Gazebo world's static footprints (see module)."""
-    theta, x0, y0, x1, y1 = _arena(fps, source, skipped_includes)
+) -> tuple[World, list[str]]:
+    """The arena, obstacles and start pose of a Gazebo world's static footprints (see module),
+    and the notes on what was left out or changed."""
+    notes: list[str] = []
+    theta, x0, y0, x1, y1 = _arena(fps, source, skipped_includes, notes)
     w, h = round(x1 - x0, 4), round(y1 - y0, 4)
+    if max(w, h) > MAX_ARENA_M:
+        raise WorldError(
+            f"{source}: walls: the walls enclose {w:g} x {h:g} m, larger than mazebot simulates; "
+            f"at most {MAX_ARENA_M:g} m a side"
+        )
     obstacles: list[Obstacle] = []
     for fp in fps:
         local = _transform(fp, theta, x0, y0)
         clipped = _clip(_polygon(local), w, h)
-        if len(clipped) < 3:
+        if _sliver(clipped):  # a wall, or a model beyond the walls
+            if not _is_wall(fp, local, w, h):
+                notes.append(f"{fp.model}: outside the walls; left out")
             continue
-        area = _area(clipped)
-        bx0, by0, bx1, by1 = _bounds(clipped)
-        if area < THIN_M**2 or area / math.hypot(bx1 - bx0, by1 - by0) < THIN_M:
-            continue  # a wall, or a model beyond the walls
         ob = _obstacle(local, w, h)
-        if ob is not None:
-            obstacles.append(ob)
+        if ob is None:
+            notes.append(f"{fp.model}: only a sliver lies inside the walls; left out")
+            continue
+        if ob != _rounded(local):
+            notes.append(f"{fp.model}: reaches into a wall; trimmed to the part inside")
+        if fp.z_max_m < LOW_M:
+            notes.append(
+                f"{fp.model}: {fp.z_max_m:.2f} m tall, kept as a full-height obstacle "
+                "(the robot cannot cross it)"
+            )
+        obstacles.append(ob)
     world = World(w, h, tuple(obstacles), None, name)
     if robot is not None:
         c, s = math.cos(theta), math.sin(theta)
@@ -308,4 +336,29 @@ def build_world(
         )
         if 0 < start.x_m < w and 0 < start.y_m < h and start_fits(world, start, radius_m):
             world = world.with_start(start)
-    return world
+        else:
+            notes.append(
+                f"robot: its start ({start.x_m:g}, {start.y_m:g}) is not free space; "
+                "no start kept (runs pick one)"
+            )
+    return world, notes
+
+
+def _sliver(poly: list[tuple[float, float]]) -> bool:
+    """True when what lies inside the arena is nothing or thinner than THIN_M."""
+    if len(poly) < 3:
+        return True
+    area = _area(poly)
+    bx0, by0, bx1, by1 = _bounds(poly)
+    return area < THIN_M**2 or area / math.hypot(bx1 - bx0, by1 - by0) < THIN_M
+
+
+def _is_wall(fp: Footprint, local: Footprint, w: float, h: float) -> bool:
+    """A long thin box lying along one side of the arena, just outside it (a wall)."""
+    if fp.kind != "box" or fp.size_a_m < WALL_MIN_LENGTH_M:
+        return False
+    if fp.size_a_m < WALL_MIN_ASPECT * fp.size_b_m or _axis_offset(local.yaw_rad) > AXIS_TOL_RAD:
+        return False
+    bx0, by0, bx1, by1 = _bounds(_polygon(local))
+    tol = WALL_EDGE_TOL_M + fp.size_b_m
+    return min(abs(bx1), abs(by1), abs(bx0 - w), abs(by0 - h)) < tol

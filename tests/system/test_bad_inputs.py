@@ -1,0 +1,142 @@
+"""Bad input through the real `mazebot` command: exit 2, one line on stderr in the one
+`mazebot: error:` style, no traceback, and an earlier run's directory left exactly as it was."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+MAZEBOT = [sys.executable, "-m", "mazebot"]
+
+
+def mazebot(*args: str | Path, cwd: Path, env: dict[str, str] | None = None, timeout: float = 120):
+    return subprocess.run(
+        [*MAZEBOT, *map(str, args)], cwd=cwd, capture_output=True, text=True, timeout=timeout,
+        env={**os.environ, **(env or {})},
+    )  # fmt: skip
+
+
+def snapshot(d: Path) -> dict[str, tuple[int, str]]:
+    return {
+        str(p.relative_to(d)): (p.stat().st_mtime_ns, hashlib.sha256(p.read_bytes()).hexdigest())
+        for p in sorted(d.rglob("*"))
+        if p.is_file()
+    }
+
+
+@pytest.fixture(scope="module")
+def earlier(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, tuple[int, str]]]:
+    """A finished run's directory and its files' (mtime, sha256)."""
+    work = tmp_path_factory.mktemp("bad-inputs")
+    p = mazebot("run", "--seed", "3", "--time", "3", "--quiet", "--out", "prev", cwd=work)
+    assert p.returncode == 0, p.stderr
+    return work / "prev", snapshot(work / "prev")
+
+
+def assert_one_line_error(p: subprocess.CompletedProcess, *expect: str) -> str:
+    assert p.returncode == 2, (p.returncode, p.stderr)
+    assert "Traceback" not in p.stderr and "╭" not in p.stderr
+    (line,) = p.stderr.strip().splitlines()
+    assert line.startswith("mazebot: error: ")
+    for e in expect:
+        assert e in line, line
+    return line
+
+
+def test_out_naming_an_earlier_run_is_refused_unless_forced(earlier) -> None:
+    prev, before = earlier
+    p = mazebot("run", "--seed", "4", "--time", "2", "--out", prev, cwd=prev.parent)
+    assert_one_line_error(p, f"--out: {prev} already holds files", "--force")
+    assert snapshot(prev) == before
+    assert "robot time" not in p.stdout  # refused before the run (and its progress bar) began
+
+
+def test_out_naming_a_file(earlier, tmp_path: Path) -> None:
+    prev, before = earlier
+    target = tmp_path / "notes.txt"
+    target.write_text("mine")
+    p = mazebot("run", "--seed", "4", "--time", "2", "--out", target, cwd=tmp_path)
+    assert_one_line_error(p, f"--out: {target} is a file")
+    assert target.read_text() == "mine" and snapshot(prev) == before
+
+
+def test_force_overwrites_a_run_directory(tmp_path: Path) -> None:
+    out = tmp_path / "again"
+    out.mkdir()
+    (out / "run.json").write_text("{}")
+    p = mazebot(
+        "run", "--seed", "4", "--time", "2", "--quiet", "--force", "--out", out, cwd=tmp_path
+    )
+    assert p.returncode == 0, p.stderr
+    assert '"seed": 4' in (out / "run.json").read_text()
+
+
+@pytest.mark.parametrize(
+    ("world_text", "expect"),
+    [
+        (
+            "version: 1\nname: huge\narena: {width: 1000000000000.0, height: 3}\n",
+            ["arena.width: 1e+12 m is larger than mazebot simulates", "at most 50 m"],
+        ),
+        ("version: 1\nname: neg\narena: {width: -1, height: 3}\n", ["arena.width", "not positive"]),
+    ],
+)
+def test_world_sizes_out_of_bounds(earlier, tmp_path: Path, world_text: str, expect: list) -> None:
+    prev, before = earlier
+    world = tmp_path / "w.yaml"
+    world.write_text(world_text)
+    p = mazebot("run", "--world", world, "--time", "2", "--out", tmp_path / "o", cwd=tmp_path)
+    assert_one_line_error(p, str(world), *expect)
+    assert not (tmp_path / "o").exists() and snapshot(prev) == before
+
+
+def test_config_sizes_that_become_allocations(earlier, tmp_path: Path) -> None:
+    prev, before = earlier
+    cfg = tmp_path / "c.yaml"
+    for text, expect in [
+        ("mapper: {resolution_m: 0.000001}\n", "mapper: size_m / resolution_m = 24000000 cells"),
+        ("slam: {resolution_m: 0.000001}\n", "slam: map_extent_m / (resolution_m"),
+        ("laser: {beams: 100000000}\n", "laser.beams"),
+    ]:
+        cfg.write_text(text)
+        p = mazebot("run", "--seed", "1", "--config", cfg, "--out", tmp_path / "o", cwd=tmp_path)
+        assert_one_line_error(p, str(cfg), expect)
+    assert not (tmp_path / "o").exists() and snapshot(prev) == before
+
+
+def test_start_outside_the_arena_says_so(earlier, tmp_path: Path) -> None:
+    prev, before = earlier
+    p = mazebot("run", "--seed", "1", "--start", "99,99,0", "--out", tmp_path / "o", cwd=tmp_path)
+    line = assert_one_line_error(p, "--start: (99, 99) is outside the arena", "[0, 4.87]")
+    assert "overlaps" not in line
+    p = mazebot("run", "--seed", "1", "--start", "0.1,0.1,0", "--out", tmp_path / "o", cwd=tmp_path)
+    assert_one_line_error(p, "--start: the robot (radius 0.178 m) at (0.1, 0.1) overlaps")
+    assert not (tmp_path / "o").exists() and snapshot(prev) == before
+
+
+def test_usage_errors_share_the_style(tmp_path: Path) -> None:
+    p = mazebot("run", "--bogus", cwd=tmp_path)
+    assert_one_line_error(p, "No such option: --bogus", "see 'mazebot run --help'")
+    p = mazebot("run", "--time", "soon", cwd=tmp_path)
+    assert_one_line_error(p, "'--time'")
+    p = mazebot("world", "import", cwd=tmp_path)
+    assert_one_line_error(p, "Missing argument", "see 'mazebot world import --help'")
+
+
+@pytest.mark.parametrize("node", ["explore", "sim"])
+def test_ros_nodes_without_a_master_give_up(tmp_path: Path, node: str) -> None:
+    with socket.socket() as s:  # a port where nothing listens
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    uri = f"http://127.0.0.1:{port}"
+    t0 = time.monotonic()
+    p = mazebot("ros", node, cwd=tmp_path, env={"ROS_MASTER_URI": uri}, timeout=60)
+    assert_one_line_error(p, f"ROS_MASTER_URI={uri}", "roscore")
+    assert time.monotonic() - t0 < 40  # gives up after ~5 s (plus start-up on a loaded machine)
