@@ -102,7 +102,7 @@ def test_config_sizes_that_become_allocations(earlier, tmp_path: Path) -> None:
     cfg = tmp_path / "c.yaml"
     for text, expect in [
         ("mapper: {resolution_m: 0.000001}\n", "mapper: size_m / resolution_m = 24000000 cells"),
-        ("slam: {resolution_m: 0.000001}\n", "slam: map_extent_m / (resolution_m"),
+        ("slam: {live: {resolution_m: 0.000001}}\n", "slam.live: map_extent_m / (resolution_m"),
         ("laser: {beams: 100000000}\n", "laser.beams"),
     ]:
         cfg.write_text(text)

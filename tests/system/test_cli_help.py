@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from mazebot.explore.base import best_strategy, strategy_names
+from mazebot.plugins import DEFAULT_STRATEGY, strategy_names
 
 COMMANDS = ["run", "slam", "monitor", "world random", "world import", "world show",
             "ros explore", "ros sim", "ros files"]  # fmt: skip
@@ -64,6 +64,6 @@ def test_strategies_listed_from_the_registry(helps: dict[str, str]) -> None:
     for command in ("run", "ros explore"):
         (row,) = [r for r in helps[command].splitlines() if "--strategy" in r]
         assert " | ".join(strategy_names()) in row and "frontier" in row
-        assert f"[default: ({best_strategy()})]" in row
+        assert f"[default: ({DEFAULT_STRATEGY})]" in row
     (row,) = [r for r in helps["ros explore"].splitlines() if "--mapper" in r]
-    assert "[default: slam]" in row
+    assert "[default: (slam)]" in row
