@@ -248,13 +248,17 @@ def register(app: typer.Typer) -> None:
             bool, typer.Option(help="write into an --out directory that holds files")
         ] = False,
         bag: Annotated[
-            Path | None, typer.Option(help="also write the run as a ROS 1 bag to this file")
+            Path | None,
+            typer.Option(
+                help="also write the run as a ROS 1 bag to this file", show_default="no bag"
+            ),
         ] = None,
         faults: Annotated[
             str | None,
             typer.Option(
                 help="fault preset (veer, dropout, ghosts, odom-jump, stuck-bumper, kidnap, "
-                "lag, all) or a fault file (.yaml)"
+                "lag, all) or a fault file (.yaml)",
+                show_default="no faults",
             ),
         ] = None,
     ) -> None:
