@@ -1,7 +1,8 @@
 """The robot's brain for one tick: mapper → strategy → safety governor.
 
-Shared by the simulator loop (`mazebot.runner`) and the ROS node (`mazebot.ros.explorer_node`),
-so a robot runs exactly the code that was measured in simulation. Pure: time arrives with the
+Shared by the simulator loop (`mazebot.runner`), the ROS node (`mazebot.ros.explorer_node`)
+and the Gymnasium environment (`mazebot.gym`: built without a strategy, the learner's action
+is the command), so a robot runs exactly the code that was measured in simulation. Pure: time arrives with the
 messages, randomness from the seed. The true pose reaches only a mapper that declares
 `needs_truth` (simulation's `truth` mapper), never the strategy.
 
@@ -66,13 +67,17 @@ class Decision:
 
 
 class Brain:
-    def __init__(self, config: MazebotConfig, strategy: str, mapper: str, seed: int) -> None:
+    def __init__(self, config: MazebotConfig, strategy: str | None, mapper: str, seed: int) -> None:
+        """`strategy=None`: no strategy; every `decide` is given the command (an outside
+        controller, e.g. a learned policy in `mazebot.gym`) in its place."""
         streams = seed_streams(seed)
         self.config = config
         self.mapper_name = mapper
         self._streams = streams
         self.mapper = make_mapper(mapper, config, streams.mapper)
-        self.strategy = make_strategy(strategy, config, streams.strategy)
+        self.strategy = (
+            make_strategy(strategy, config, streams.strategy) if strategy is not None else None
+        )
         self.governor = Governor(governor_sections(config))
         rc, rob = config.recovery, config.robot
         self.repair = OdometryRepair(
@@ -117,13 +122,21 @@ class Brain:
         """Say the map is lost, start a new one from here, restart the strategy on it."""
         self.maps_lost.append({"t_s": round(t_s, 3), "reason": reason})
         self.mapper = make_mapper(self.mapper_name, self.config, self._streams.mapper)
-        self.strategy.reset(self._streams.strategy)
+        if self.strategy is not None:
+            self.strategy.reset(self._streams.strategy)
         self.trust.reset()
         if self.odom is not None:
             self.pose = self.mapper.update(self.odom, None, None)
 
-    def decide(self, t_s: float, odom: Odometry, bumpers: tuple[bool, bool, bool]) -> Decision:
-        """Decide on the last sensed messages (`odom` is used only before the first `sense`)."""
+    def decide(
+        self,
+        t_s: float,
+        odom: Odometry,
+        bumpers: tuple[bool, bool, bool],
+        command: Twist | None = None,
+    ) -> Decision:
+        """Decide on the last sensed messages (`odom` is used only before the first `sense`).
+        A `command` stands in for the strategy's twist; the governor filters it all the same."""
         trust: TrustReport = self.trust.update(t_s, None, self.pose, self.mapper.grid())
         lost = None
         if trust.state == "lost":
@@ -133,7 +146,12 @@ class Brain:
         seen = self.odom if self.odom is not None else odom
         obs = Observation(t_s, seen, self.scan, self._scan_is_new, bumpers, self.pose)
         self._scan_is_new = False
-        out = self.strategy.step(obs, grid, t_s)
+        if command is not None:
+            out = StrategyOutput(command, "exploring")
+        elif self.strategy is not None:
+            out = self.strategy.step(obs, grid, t_s)
+        else:
+            raise ValueError("a Brain without a strategy needs the command to decide on")
         gov = self.governor.step(obs, grid, out.twist, t_s)
         gov = self.guard.step(gov, obs, t_s, self._odom_fault, trust, lost)
         self._odom_fault = None

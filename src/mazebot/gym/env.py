@@ -2,8 +2,10 @@
 
 One `step` is one tick (``sim.dt_s``, 0.1 s of robot time): the action (a desired twist) goes
 through the safety governor (unless ``governor=False``) to the simulated TurtleBot 2; the mapper
-folds in the new odometry and scan. The pieces are the ones `mazebot run` measures — simulator,
-mapper, governor, ground truth and coverage — driven through their public APIs.
+folds in the new odometry and scan. The robot's side is `mazebot.brain.Brain` without a
+strategy — the action is its command — so mapper, odometry repair, map trust, governor and
+fault guard are exactly those of `mazebot run` and the ROS node; simulator, ground truth and
+coverage are the run loop's. (With ``governor=False`` the Brain still runs, its twist unused.)
 
 - ``reset(seed=…, options={"world": …})`` draws an episode seed N from the environment's
   generator (seeded by ``seed``) and makes the episode `mazebot run --seed N` would run: the
@@ -36,7 +38,7 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 
-from mazebot.brain import seed_streams
+from mazebot.brain import Brain, seed_streams
 from mazebot.config import MazebotConfig
 from mazebot.errors import ConfigError, WorldError
 from mazebot.eval.measures import coverage, map_measures
@@ -44,9 +46,8 @@ from mazebot.eval.truth import GroundTruth
 from mazebot.gym.config import GymConfig, gym_config, run_config
 from mazebot.gym.observe import Observer, action_space, action_twist
 from mazebot.mapping.base import Mapper
-from mazebot.msgs import BumperEvent, LaserScan, Observation, Pose2D, Twist
-from mazebot.plugins import check_mapper, governor_sections, make_mapper, simulator_sections
-from mazebot.safety import Governor
+from mazebot.msgs import BumperEvent, Pose2D, Twist
+from mazebot.plugins import check_mapper, simulator_sections
 from mazebot.sim.simulator import SimStep, Simulator
 from mazebot.world.model import World
 from mazebot.world.resolve import resolve_world, with_seeded_start
@@ -114,20 +115,19 @@ class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         # `mazebot run --seed <episode_seed>` would make: maze, start, sensor and mapper noise
         self.episode_seed = int(self.np_random.integers(2**31))
         world = self._episode_world(options, self.episode_seed)
-        streams = seed_streams(self.episode_seed)
         self.world = world
         assert world.start is not None
         self.start = world.start
-        self.sim = Simulator(world, simulator_sections(self.config), streams.sim)
-        self.mapper: Mapper = make_mapper(self.opts.mapper, self.config, streams.mapper)
-        self.governor = Governor(governor_sections(self.config)) if self.opts.governor else None
+        sim_rng = seed_streams(self.episode_seed).sim
+        self.sim = Simulator(world, simulator_sections(self.config), sim_rng)
+        # the robot's side as `mazebot run` and the ROS node run it, the action in place of a
+        # strategy: mapper (with odometry repair and map trust) → governor → fault guard
+        self.brain = Brain(self.config, None, self.opts.mapper, self.episode_seed)
         self.truth = GroundTruth(world, self.start)
         self.explorable_m2 = self.truth.n_explorable * self.truth.res**2
         self.collisions = 0
         self.violations = 0
         self.max_penetration_m = 0.0
-        self._scan: LaserScan | None = None
-        self._scan_is_new = False
         self.path: list[tuple[float, float]] = []
         self._last = self.sim.reset()
         self._sense(self._last)
@@ -140,11 +140,13 @@ class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         return self._obs(), info
 
     # -- one tick ----------------------------------------------------------------------------
+    @property
+    def mapper(self) -> Mapper:
+        return self.brain.mapper
+
     def _sense(self, st: SimStep) -> None:
-        truth = st.true_pose.relative_to(self.start) if self.mapper.needs_truth else None
-        self.pose: Pose2D = self.mapper.update(st.odom, st.scan, truth)
-        if st.scan is not None:
-            self._scan, self._scan_is_new = st.scan, True
+        truth = st.true_pose.relative_to(self.start) if self.brain.needs_truth else None
+        self.pose: Pose2D = self.brain.sense(st.odom, st.scan, truth)
         p = self.pose
         if not self.path or (p.x_m - self.path[-1][0]) ** 2 + (p.y_m - self.path[-1][1]) ** 2 >= (
             0.02**2  # a path point every 2 cm, as the dashboard's (monitor.live.PATH_STEP_M)
@@ -152,7 +154,7 @@ class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
             self.path.append((p.x_m, p.y_m))
 
     def _coverage(self) -> float:
-        version = self.mapper.map_version
+        version = self.brain.map_version
         if version != self._map_version:
             self._map_version = version
             self.coverage = coverage(self.truth, self.mapper.grid())
@@ -165,13 +167,10 @@ class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
             raise gym.error.ResetNeeded("call reset() before step()")
         desired = action_twist(action, self.action_space)
         st = self._last
-        state, reason = "off", ""
-        cmd = desired
-        if self.governor is not None:
-            obs = Observation(st.t_s, st.odom, self._scan, self._scan_is_new, st.bumpers, self.pose)
-            gov = self.governor.step(obs, self.mapper.grid(), desired, st.t_s)
-            cmd, state, reason = gov.twist, gov.state, gov.reason
-        self._scan_is_new = False
+        gov = self.brain.decide(st.t_s, st.odom, st.bumpers, command=desired).governor
+        cmd, state, reason = gov.twist, gov.state, gov.reason
+        if not self.opts.governor:
+            cmd, state, reason = desired, "off", ""
         nxt = self.sim.step(cmd)
         presses = sum(1 for e in nxt.bumper_events if e.state == BumperEvent.PRESSED)
         self.collisions += presses
@@ -198,7 +197,7 @@ class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
 
     def _obs(self) -> dict[str, np.ndarray]:
         st = self._last
-        return self._observe(self._scan, st.odom, st.bumpers, self.mapper.grid(), self.pose)
+        return self._observe(self.brain.scan, st.odom, st.bumpers, self.mapper.grid(), self.pose)
 
     def _info(self, state: str, reason: str, overridden: bool) -> dict[str, Any]:
         return {
@@ -227,10 +226,10 @@ class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         st = self._last
         return self._view.draw(
             self.mapper.grid(),
-            self.mapper.map_version,
+            self.brain.map_version,
             self.pose,
             st.true_pose.relative_to(self.start),
             self.path,
-            self._scan,
+            self.brain.scan,
             st.bumpers,
         )
