@@ -13,9 +13,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
-from mazebot.mapping.grid import FREE, OCCUPIED, OccupancyGrid
+from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from mazebot.msgs import LaserScan, Pose2D
 from mazebot.recovery_config import RecoveryConfig
 
@@ -31,27 +32,61 @@ def contradicting_share(
     scan: LaserScan, pose: Pose2D, mount_x_m: float, grid: OccupancyGrid, c: RecoveryConfig
 ) -> tuple[float, int]:
     """(share of judged returns that contradict the map, number judged)."""
-    r = np.asarray(scan.ranges, dtype=np.float64)[:: c.trust_beam_stride]
-    a = scan.angles_rad[:: c.trust_beam_stride]
-    ok = np.isfinite(r) & (r >= scan.range_min) & (r <= scan.range_max)
-    r, a = r[ok], a[ok]
-    cy, sy = math.cos(pose.yaw_rad), math.sin(pose.yaw_rad)
-    lx, ly = mount_x_m + r * np.cos(a), r * np.sin(a)
-    row, col = grid.world_to_cell(pose.x_m + cy * lx - sy * ly, pose.y_m + sy * lx + cy * ly)
-    h, w = grid.data.shape
-    inside = (row >= 0) & (row < h) & (col >= 0) & (col < w)
-    row, col = row[inside], col[inside]
-    known = grid.data[row, col] != -1
-    row, col = row[known], col[known]
-    if len(row) == 0:
-        return 0.0, 0
     k = max(int(math.ceil(c.trust_tolerance_m / grid.resolution_m)), 0)
-    d = np.arange(-k, k + 1)
-    rr = np.clip(row[:, None, None] + d[None, :, None], 0, h - 1)
-    cc = np.clip(col[:, None, None] + d[None, None, :], 0, w - 1)
-    near_wall = np.any(grid.data[rr, cc] >= OCCUPIED // 2, axis=(1, 2))
-    bad = (grid.data[row, col] == FREE) & ~near_wall
-    return float(np.mean(bad)), int(len(row))
+    bad, judged = _contradicting(
+        np.asarray(scan.ranges, dtype=np.float64), scan.angle_min, scan.angle_increment,
+        scan.range_min, scan.range_max, c.trust_beam_stride, pose.x_m, pose.y_m, pose.yaw_rad,
+        mount_x_m, grid.data, grid.origin_x_m, grid.origin_y_m, grid.resolution_m, k,
+    )  # fmt: skip
+    return (bad / judged if judged else 0.0), judged
+
+
+@numba.njit(cache=True)
+def _contradicting(
+    ranges,
+    angle_min,
+    angle_increment,
+    range_min,
+    range_max,
+    stride,
+    x_m,
+    y_m,
+    yaw_rad,
+    mount_x_m,
+    data,
+    origin_x_m,
+    origin_y_m,
+    resolution_m,
+    k,
+):  # pragma: no cover - compiled
+    """(contradicting returns, judged returns): every `stride`-th valid beam whose end cell is
+    known; it contradicts when that cell is free with no cell ≥ OCCUPIED/2 within ±k cells
+    (indices clamped to the grid's edge)."""
+    h, w = data.shape
+    cy, sy = math.cos(yaw_rad), math.sin(yaw_rad)
+    bad, judged = 0, 0
+    for i in range(0, ranges.shape[0], stride):
+        r = ranges[i]
+        if not (math.isfinite(r) and range_min <= r <= range_max):
+            continue
+        a = angle_min + angle_increment * i
+        lx, ly = mount_x_m + r * math.cos(a), r * math.sin(a)
+        col = math.floor((x_m + cy * lx - sy * ly - origin_x_m) / resolution_m)
+        row = math.floor((y_m + sy * lx + cy * ly - origin_y_m) / resolution_m)
+        if not (0 <= row < h and 0 <= col < w) or data[row, col] == UNKNOWN:
+            continue
+        judged += 1
+        if data[row, col] != FREE:
+            continue
+        near_wall = False
+        for dr in range(-k, k + 1):
+            rr = min(max(row + dr, 0), h - 1)
+            for dc in range(-k, k + 1):
+                if data[rr, min(max(col + dc, 0), w - 1)] >= OCCUPIED // 2:
+                    near_wall = True
+        if not near_wall:
+            bad += 1
+    return bad, judged
 
 
 class MapTrust:
