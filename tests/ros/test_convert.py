@@ -105,7 +105,8 @@ def test_hokuyo_scans_with_inf_and_nan_become_no_returns() -> None:
     m.header.frame_id = "laser"
     m.angle_min, m.angle_max, m.angle_increment = -math.pi / 2, math.pi / 2, math.pi / 179
     m.range_min, m.range_max = 0.1, 30.0
-    m.ranges = [2.0] * 170 + [math.inf] * 5 + [math.nan] * 5
+    m.ranges = [2.0] * 168 + [0.0, 31.0] + [math.inf] * 5 + [math.nan, -math.inf] * 2 + [1.0]
     s = convert.laserscan_from_ros(roundtrip(m))
-    assert len(s.ranges) == 180 and np.isnan(s.ranges[170:]).all()
+    assert len(s.ranges) == 180 and np.isnan(s.ranges[168:179]).all()  # REP 117
+    assert s.ranges[0] == 2.0 and s.ranges[179] == 1.0
     assert s.angles_rad[-1] == pytest.approx(math.pi / 2)

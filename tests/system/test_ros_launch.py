@@ -4,6 +4,7 @@ on simulated time, and RViz (Debian's) under Xvfb with the shipped config."""
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import time
 from pathlib import Path
@@ -71,11 +72,13 @@ def test_rviz_draws_the_map_with_the_shipped_config(procs: Procs, tmp_path: Path
         pytest.skip(why)
     from PIL import ImageGrab
 
-    display = f":{40 + int(time.time()) % 50}"
-    procs.start("xvfb", ["Xvfb", display, "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
-    time.sleep(2.0)
-    if procs.procs["xvfb"][0].poll() is not None:
-        pytest.skip(f"Xvfb could not start on {display}: {procs.log('xvfb')[-300:]}")
+    xvfb = procs.start("xvfb", ["Xvfb", "-displayfd", "1", "-screen", "0", "1024x768x24",
+                                "-nolisten", "tcp"])  # fmt: skip
+    number = lambda: re.search(r"^(\d+)$", procs.log("xvfb"), re.M)  # noqa: E731
+    wait_for(lambda: number() or xvfb.poll() is not None, 20, "Xvfb to pick a display")
+    if xvfb.poll() is not None or not number():
+        pytest.skip(f"Xvfb could not start: {procs.log('xvfb')[-300:]}")
+    display = ":" + number().group(1)
     launch(procs, tmp_path, "rviz:=true", "mapper:=odom", "time_limit:=60", DISPLAY=display)
     wait_for(lambda: "rviz-3" in procs.log("launch"), 60, "roslaunch to start rviz")
     time.sleep(20.0)  # the robot looks around; the map grows

@@ -31,7 +31,8 @@ def stamp_s(header: Any) -> float:
 
 def laserscan_from_ros(msg: Any, t0_s: float = 0.0) -> LaserScan:
     ranges = np.asarray(msg.ranges, dtype=np.float64)
-    ranges = np.where(np.isfinite(ranges), ranges, np.nan)  # +inf "no return" → NaN
+    valid = np.isfinite(ranges) & (ranges >= msg.range_min) & (ranges <= msg.range_max)
+    ranges = np.where(valid, ranges, np.nan)  # ±inf, NaN, out of range (REP 117): no return
     ranges.setflags(write=False)
     return LaserScan(
         stamp_s=stamp_s(msg.header) - t0_s,

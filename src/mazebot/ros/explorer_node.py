@@ -289,14 +289,15 @@ class ExplorerNode:
 
 
 def run_explorer(config: MazebotConfig, settings: ExploreSettings, argv: list[str]) -> None:
-    from mazebot.cli.run import check_names
+    from mazebot.plugins import check_mapper, check_strategy
     from mazebot.ros.params import read_settings
 
     rospy = import_ros()
     wait_for_master(argv)
     rospy.init_node("mazebot_explorer", argv=argv, disable_signals=False)
     settings = read_settings(rospy.get_param, settings)
-    check_names(settings.strategy, settings.mapper)
+    check_strategy(settings.strategy, "~strategy / --strategy")
+    check_mapper(settings.mapper, "~mapper / --mapper")
     if settings.mapper == "truth":
         from mazebot.errors import ConfigError
 
