@@ -17,7 +17,7 @@ from mazebot.ros.env import SYSTEM_DIST
 
 PROBE = textwrap.dedent(
     f"""
-    import json, math, sys, time
+    import json, math, os, signal, sys, time
     sys.path.append({SYSTEM_DIST!r})
     import rospy
     from geometry_msgs.msg import Twist
@@ -26,7 +26,8 @@ PROBE = textwrap.dedent(
     from std_msgs.msg import Bool, String
     from std_srvs.srv import SetBool
     seen = {{"cmd": 0, "moving_cmd": 0, "odom": [], "map": None, "paused_moving": 0,
-             "paused_cmd": 0, "resumed_moving": 0, "status": [], "meta": None}}
+             "paused_cmd": 0, "resumed_moving": 0, "status": [], "meta": None,
+             "silent_cmd": 0, "silent_moving": 0}}
     phase = ["run"]
     def on_cmd(m):
         moving = int(abs(m.linear.x) > 0.01 or abs(m.angular.z) > 0.01)
@@ -37,6 +38,9 @@ PROBE = textwrap.dedent(
             seen["paused_moving"] += moving
         if phase[0] == "resumed":
             seen["resumed_moving"] += moving
+        if phase[0] == "silent":
+            seen["silent_cmd"] += 1
+            seen["silent_moving"] += moving
     def on_odom(m):
         seen["odom"].append((m.pose.pose.position.x, m.pose.pose.position.y))
     def on_map(m):
@@ -53,13 +57,17 @@ PROBE = textwrap.dedent(
     t_end = t0 + float(sys.argv[1])
     while time.time() < t_end and not rospy.is_shutdown():
         time.sleep(0.1)
-        if phase[0] == "run" and time.time() > t0 + 12:
+        if phase[0] == "run" and time.time() > t0 + 18:
             rospy.ServiceProxy("mazebot_explorer/pause", SetBool)(True)
             time.sleep(0.5)  # the tick in flight
             phase[0] = "paused"
-        elif phase[0] == "paused" and time.time() > t0 + 16:
+        elif phase[0] == "paused" and time.time() > t0 + 21:
             resume.publish(Bool(data=True))
             phase[0] = "resumed"
+        elif phase[0] == "resumed" and time.time() > t0 + 26:
+            os.kill(int(sys.argv[2]), signal.SIGINT)  # the robot falls silent
+            time.sleep(1.5)
+            phase[0] = "silent"
     got = rospy.ServiceProxy("dynamic_map", GetMap)().map
     seen["dynamic_map"] = {{"w": got.info.width, "frame": got.header.frame_id}}
     o = seen.pop("odom")
@@ -81,8 +89,8 @@ def test_explorer_drives_the_simulated_turtlebot_over_ros(roscore: dict, tmp_pat
                          env=roscore, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True),
     ]  # fmt: skip
     try:
-        probe = subprocess.run([sys.executable, "-c", PROBE, "25"], env=roscore, capture_output=True,
-                               text=True, timeout=120)  # fmt: skip
+        probe = subprocess.run([sys.executable, "-c", PROBE, "30", str(procs[0].pid)], env=roscore,
+                               capture_output=True, text=True, timeout=120)  # fmt: skip
     finally:
         for p in procs:
             p.terminate()
@@ -101,4 +109,7 @@ def test_explorer_drives_the_simulated_turtlebot_over_ros(roscore: dict, tmp_pat
     assert seen["paused_cmd"] > 20 and seen["paused_moving"] == 0
     assert "paused" in seen["status"] and seen["status"][-1] != "paused"
     assert seen["resumed_moving"] > 10
+    # the robot falls silent: the explorer stops it and says why
+    assert seen["silent_cmd"] > 10 and seen["silent_moving"] == 0
+    assert seen["status"][-1] == "stale_odom"
     assert (tmp_path / "map" / "map.yaml").is_file()  # saved on shutdown

@@ -7,8 +7,9 @@ Out: see `mazebot.ros.outputs` — commands on `cmd_vel_mux/input/teleop`, `map 
 `map`, `map_metadata`, `dynamic_map`, `~status`, `~path`, `~frontiers`.
 
 Every `sim.dt_s` of ROS time (which follows `/use_sim_time`, e.g. `rosbag play --clock`) one tick
-runs the same `Brain` as the simulator (mapper → strategy → governor). Robot time is the
-odometry stamp since the first message. The laser's mount (`base → scan frame`) is read from tf
+runs the same `Brain` as the simulator (mapper → strategy → governor). Robot time is the ROS
+clock since the first message's stamp, so a silent sensor shows as a stale one: the governor
+stops on stale scans, the node on odometry older than `safety.scan_timeout_s`. The laser's mount (`base → scan frame`) is read from tf
 once, at the first scan; without it after `~laser_wait` s the TurtleBot 2's mount is used, and
 the node says so once. The map is saved (map_server pair, atomically) to `~map_dir` when the
 strategy is done, when `~time_limit` is reached and on shutdown (Ctrl-C, rosnode kill), with
@@ -88,6 +89,7 @@ class ExplorerNode:
         self.last_plan_s = -1e9
         self.paused = False
         self.homing = False  # driving back to the start (~return_home)
+        self.stale_odom = False
         self.ended: str | None = None
         self.ticks_ms: list[float] = []
         self.late_ticks = 0
@@ -190,9 +192,14 @@ class ExplorerNode:
                 self.mount, self.brain = mount, self._make_brain(mount)
             if scan is not None and self.mount is not None:
                 scan = convert.rotate_scan(scan, self.mount.yaw_rad)
-            if self.s.time_limit > 0 and odom.stamp_s >= self.s.time_limit:
+            t_s = self.rospy.get_time() - (self.t0_s or 0.0)  # robot time by the ROS clock
+            if self.s.time_limit > 0 and t_s >= self.s.time_limit:
                 self._end_locked("time")
                 return
+            if t_s - odom.stamp_s > self.config.safety.scan_timeout_s:
+                self._stale_odom(t_s - odom.stamp_s)
+                return
+            self.stale_odom = False
             t_work = time.perf_counter()
             self.brain.sense(odom, scan)
             if self.paused:
@@ -201,7 +208,7 @@ class ExplorerNode:
                 self.out.set_status("paused")
                 status, d = "paused", None
             else:
-                d = self.brain.decide(odom.stamp_s, odom, bumpers)  # type: ignore[arg-type]
+                d = self.brain.decide(t_s, odom, bumpers)  # type: ignore[arg-type]
                 self.ticks_ms.append(1e3 * (time.perf_counter() - t_work))
                 self.out.twist(d.twist.linear_x, d.twist.angular_z)
                 status = d.output.status
@@ -221,6 +228,14 @@ class ExplorerNode:
                 where = "back at the start" if self.homing else "the maze is explored"
                 self.rospy.loginfo(f"mazebot: {where}")
                 self._end_locked("done")
+
+    def _stale_odom(self, age_s: float) -> None:
+        """No odometry for longer than a scan may be missing: stop, say so once."""
+        self.out.twist()
+        self.out.set_status("stale_odom")
+        if not self.stale_odom:
+            self.stale_odom = True
+            self.rospy.logwarn(f"mazebot: no odometry for {age_s:.1f} s; stopped until it returns")
 
     def _publish_map(self, t_s: float, stamp: Any, force: bool = False) -> None:
         assert self.brain is not None
