@@ -59,19 +59,26 @@ def coverage_bands(rows: list[dict[str, Any]], path: Path) -> None:
 
 def box_plots(rows: list[dict[str, Any]], path: Path) -> None:
     pairs = _by_pair(rows)
-    labels = list(pairs)
+    reach = [sum(r.get("t95_s") is not None for r in rs) for rs in pairs.values()]
+    labels = [
+        f"{k}\n{n}/{len(rs)} reach 95 %" for (k, rs), n in zip(pairs.items(), reach, strict=True)
+    ]
     t95 = [[r["t95_s"] if r.get("t95_s") is not None else r["time_s"] for r in rs]
            for rs in pairs.values()]  # fmt: skip
     col = [[r["collisions"] for r in rs] for rs in pairs.values()]
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    limit = max((r["time_s"] for rs in pairs.values() for r in rs), default=1.0)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.8))
     for ax, data, title in ((axes[0], t95, "t95 (s); not reached = at the time limit"),
                             (axes[1], col, "collisions (bumper presses)")):  # fmt: skip
         if data:
             ax.boxplot(data, showfliers=True)
             ax.set_xticks(range(1, len(labels) + 1), labels)
         ax.set_title(title, fontsize=10)
-        ax.tick_params(axis="x", labelrotation=30, labelsize=8)
+        ax.tick_params(axis="x", labelsize=8)
         ax.grid(alpha=0.3, axis="y")
+    axes[0].axhline(limit, color="0.5", lw=0.8, ls="--")
+    axes[0].set_ylim(0, limit * 1.05)
+    axes[1].set_ylim(bottom=0)
     fig.tight_layout()
     _save(fig, path)
 
