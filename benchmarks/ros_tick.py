@@ -89,6 +89,7 @@ def measure(bag: Path, seconds: float, d: Path, strategy: str) -> dict:
         "bag": str(bag), "played_wall_s": round(played_s, 1), "robot_time_s": report["robot_time_s"],
         "ticks": len(ticks), "expected_ticks": int(report["robot_time_s"] / 0.1),
         "over_100ms": over, "late_ticks": report["late_ticks"], **report["tick_work"],
+        "sense": report["sense_work"],
     }  # fmt: skip
 
 
@@ -117,7 +118,8 @@ def main() -> None:
     )
     print(f"{args.bag}: {r['ticks']} ticks of {r['expected_ticks']} in {r['robot_time_s']} s; work "
           f"mean {r['mean_ms']} ms, p50 {r['p50_ms']}, p90 {r['p90_ms']}, p99 {r['p99_ms']}, "
-          f"max {r['max_ms']} ms; {r['over_100ms']} over 100 ms, {r['late_ticks']} late")  # fmt: skip
+          f"max {r['max_ms']} ms; {r['over_100ms']} over 100 ms, {r['late_ticks']} late; of it "
+          f"the SLAM update: mean {r['sense']['mean_ms']} ms, p99 {r['sense']['p99_ms']} ms")  # fmt: skip
 
 
 if __name__ == "__main__":

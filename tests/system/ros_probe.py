@@ -14,6 +14,7 @@ from geometry_msgs.msg import Twist
 from nav_msgs.msg import OccupancyGrid, Path
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import MarkerArray
 
 seconds, laser = float(sys.argv[1]), sys.argv[2]
 map_topic = sys.argv[3] if len(sys.argv) > 3 else "/map"
@@ -21,6 +22,7 @@ cmd_topic = sys.argv[4] if len(sys.argv) > 4 else "/cmd_vel_mux/input/teleop"
 node = sys.argv[5] if len(sys.argv) > 5 else "/mazebot_explorer"
 seen = {
     "map_stamps": [],
+    "frontiers": 0,
     "map": None,
     "cmd_times": [],
     "map_odom_times": [],
@@ -58,6 +60,11 @@ rospy.Subscriber(cmd_topic, Twist, lambda m: seen["cmd_times"].append(rospy.Time
 rospy.Subscriber("/tf", TFMessage, on_tf)
 rospy.Subscriber(node + "/status", String, lambda m: seen["status"].append(m.data))
 rospy.Subscriber(node + "/path", Path, lambda m: seen.__setitem__("paths", seen["paths"] + 1))
+rospy.Subscriber(
+    node + "/frontiers",
+    MarkerArray,
+    lambda m: seen.__setitem__("frontiers", seen["frontiers"] + int(len(m.markers) > 1)),
+)
 t_end = time.time() + seconds
 while time.time() < t_end and not rospy.is_shutdown():
     time.sleep(0.5)

@@ -62,6 +62,17 @@ def test_rosbag_info_reads_the_run_bag(run_bag: Path) -> None:
     assert types["kobuki_msgs/BumperEvent"] == "ffe360cd50f14f9251d9844083e72ac5"
 
 
+def test_mazebot_slam_maps_the_run_bag(run_bag: Path) -> None:
+    out = run_bag.parent / "slam"
+    p = subprocess.run([*MAZEBOT, "slam", str(run_bag), "--out", str(out), "--particles", "5",
+                        "--quiet"], capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    report = json.loads((out / "slam.json").read_text())
+    assert report["scans"] == pytest.approx(RUN_S / 0.1, abs=1)
+    assert report["laser_mount"] == pytest.approx([-0.087, 0.0, 0.0])  # from the bag's tf_static
+    assert (read_map(out / "map.yaml").data == 0).sum() > 500
+
+
 def explore(procs: Procs, name: str, map_dir: Path, *ros_args: str, mapper: str = "slam") -> None:
     subprocess.run(["rosparam", "set", "/use_sim_time", "true"], env=procs.env, check=True,
                    timeout=30)  # fmt: skip
@@ -122,7 +133,11 @@ def test_bag_play_into_the_explorer_slam_and_a_fresh_odom_node(
     assert len(stamps) >= 5 and seen["map"]["frame"] == "map"
     assert np.all((stamps >= BAG_EPOCH_S) & (stamps <= BAG_EPOCH_S + RUN_S + 1))
     assert seen["map"]["free"] > 500 and seen["map"]["occ"] > 50
-    assert seen["paths"] > 0 and {"exploring", "scanning"} & set(seen["status"]), seen["status"]
+    assert (
+        seen["paths"] > 0
+        and seen["frontiers"] > 0
+        and {"exploring", "scanning"} & set(seen["status"])
+    ), seen["status"]
     # commands at 10 Hz, by the probe's bag clock and by rostopic hz
     cmd = np.array(seen["cmd_times"])
     assert len(cmd) / (cmd[-1] - cmd[0]) == pytest.approx(10.0, rel=0.15)
@@ -154,7 +169,8 @@ def test_intel_lab_bag_into_the_explorer(intel_bag: Path, procs: Procs, tmp_path
     start = 976052857.3
     assert len(stamps) >= 2 and np.all((stamps >= start) & (stamps <= start + 35))  # on change
     assert seen["map"]["free"] > 2000 and seen["map"]["occ"] > 100  # 180-beam laser over 180°
-    assert procs.interrupt("slam") == 0
+    subprocess.run(["rosnode", "kill", "/mazebot_explorer"], env=procs.env, timeout=60, check=True)
+    assert procs.procs["slam"][0].wait(timeout=60) == 0  # saved, then exited
     _, report = check_saved_map(tmp_path / "map", "shutdown")
     assert report["laser_mount"] == pytest.approx([0.0, 0.0, 0.0], abs=1e-6)
     assert "no tf from" not in procs.log("slam")

@@ -79,7 +79,8 @@ def test_rviz_draws_the_map_with_the_shipped_config(procs: Procs, tmp_path: Path
     if xvfb.poll() is not None or not number():
         pytest.skip(f"Xvfb could not start: {procs.log('xvfb')[-300:]}")
     display = ":" + number().group(1)
-    launch(procs, tmp_path, "rviz:=true", "mapper:=odom", "time_limit:=60", DISPLAY=display)
+    map_dir = launch(procs, tmp_path, "rviz:=true", "mapper:=odom", "time_limit:=12",
+                     DISPLAY=display)  # fmt: skip
     wait_for(lambda: "rviz-3" in procs.log("launch"), 60, "roslaunch to start rviz")
     time.sleep(20.0)  # the robot looks around; the map grows
     shot = ImageGrab.grab(xdisplay=display)
@@ -93,3 +94,6 @@ def test_rviz_draws_the_map_with_the_shipped_config(procs: Procs, tmp_path: Path
     tf_errors = [ln for ln in log.splitlines() if ("ERROR" in ln or "WARN" in ln)
                  and any(w in ln.lower() for w in ("tf", "transform", "frame", "extrapolat"))]  # fmt: skip
     assert not tf_errors, tf_errors[:5]
+    # the time limit (12 s of simulated time) ended the run and saved the map; RViz still draws it
+    report = json.loads((map_dir / "explore.json").read_text())
+    assert report["end_reason"] == "time" and report["robot_time_s"] == pytest.approx(12.0, abs=0.3)

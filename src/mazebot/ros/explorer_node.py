@@ -91,7 +91,8 @@ class ExplorerNode:
         self.homing = False  # driving back to the start (~return_home)
         self.stale_odom = False
         self.ended: str | None = None
-        self.ticks_ms: list[float] = []
+        self.ticks_ms: list[float] = []  # the whole tick's work: sense + decide
+        self.sense_ms: list[float] = []  # the mapper's share (SLAM update)
         self.late_ticks = 0
         rospy.Subscriber(TOPICS["odom"], RosOdometry, self._on_odom, queue_size=5)
         rospy.Subscriber(TOPICS["scan"], RosScan, self._on_scan, queue_size=2)
@@ -202,6 +203,7 @@ class ExplorerNode:
             self.stale_odom = False
             t_work = time.perf_counter()
             self.brain.sense(odom, scan)
+            self.sense_ms.append(1e3 * (time.perf_counter() - t_work))
             if self.paused:
                 self.ticks_ms.append(1e3 * (time.perf_counter() - t_work))
                 self.out.twist()
@@ -296,6 +298,7 @@ class ExplorerNode:
             "laser_mount": None if mount is None else [mount.x_m, mount.y_m, mount.yaw_rad],
             "returned_home": self.homing and reason == "done",
             "tick_work": tick_stats(self.ticks_ms),
+            "sense_work": tick_stats(self.sense_ms),
             "late_ticks": self.late_ticks,
             "tick_work_ms": [round(v, 3) for v in self.ticks_ms],
         }
