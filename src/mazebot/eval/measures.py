@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
+import numba
 import numpy as np
 
 from mazebot.eval.truth import GroundTruth
@@ -32,13 +33,21 @@ class MapMeasures:
 
 
 def coverage(truth: GroundTruth, grid: OccupancyGrid) -> float:
-    link = truth.link(grid)
-    flat = grid.data.ravel()
-    idx = link.explorable_flat
+    idx = truth.link(grid).explorable_flat
     if idx.size == 0:
         return 0.0
-    vals = np.where(idx >= 0, flat[np.maximum(idx, 0)], -1)
-    return float(np.mean(vals == FREE))
+    return _free_count(grid.data.ravel(), idx) / idx.size
+
+
+@numba.njit(cache=True)
+def _free_count(flat: np.ndarray, idx: np.ndarray) -> int:  # pragma: no cover - compiled
+    """How many of the map cells `idx` (−1: off the map, never free) are free. Compiled: the
+    Gymnasium environment's reward needs coverage every tick."""
+    n = 0
+    for i in idx:
+        if i >= 0 and flat[i] == FREE:
+            n += 1
+    return n
 
 
 def map_measures(truth: GroundTruth, grid: OccupancyGrid) -> MapMeasures:
