@@ -9,7 +9,10 @@ policy costs nothing); resets are not timed. Numba kernels are compiled by a war
 one numba thread per process. Usage:
 
     .venv/bin/python benchmarks/gym_speed.py [--seeds 1-3] [--steps 4800] [--mapper odom]
-        [--envs 1,2] [--crop 64] [--no-governor]
+        [--envs 1,2] [--crop 64] [--no-governor] [--breakdown]
+
+`--breakdown` also prints the CPU time per step of each part (simulator, mapper, map trust,
+governor, ..., and the environment's own code), measured by timing each part's calls.
 """
 
 from __future__ import annotations
@@ -67,6 +70,44 @@ def vector_env(kwargs: dict, n_envs: int, seed: int, steps: int) -> tuple[float,
     return wall, (steps - 1) * n_envs
 
 
+def breakdown(kwargs: dict, seed: int, steps: int) -> None:
+    """CPU µs per step of each part of a step, by timing every call of each part."""
+    env = gym.make(ENV_ID, **kwargs).unwrapped
+    env.reset(seed=seed)
+    env.action_space.seed(seed)
+    spent: dict[str, int] = {}
+
+    def timed(obj: object, name: str, key: str) -> None:
+        f = getattr(obj, name)
+
+        def g(*a, **k):
+            t = time.process_time_ns()
+            try:
+                return f(*a, **k)
+            finally:
+                spent[key] = spent.get(key, 0) + time.process_time_ns() - t
+
+        setattr(obj, name, g)
+
+    b = env.brain
+    parts = [(env.sim, "step", "simulator"), (b.mapper, "update", "mapper"),
+             (b.trust, "update", "map trust"), (b.repair, "update", "odometry repair"),
+             (b.governor, "step", "governor"), (b.guard, "step", "fault guard"),
+             (env, "_coverage", "coverage (reward)"), (env, "_obs", "observation")]  # fmt: skip
+    for obj, name, key in parts:
+        timed(obj, name, key)
+    actions = [env.action_space.sample() for _ in range(steps)]
+    t0 = time.process_time_ns()
+    for a in actions:
+        env.step(a)
+    total = time.process_time_ns() - t0
+    for key, ns in spent.items():
+        print(f"  {key:18s} {ns / steps / 1000:6.1f} µs")
+    rest = total - sum(spent.values())
+    print(f"  {'the rest of step':18s} {rest / steps / 1000:6.1f} µs")
+    print(f"  {'total':18s} {total / steps / 1000:6.1f} µs CPU per step")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=parse_seeds, default=parse_seeds("1-3"))
@@ -75,10 +116,14 @@ def main() -> None:
     ap.add_argument("--envs", default="1,2", help="vector sizes to measure, e.g. 1,2")
     ap.add_argument("--crop", type=int, default=64, help="map_crop_cells (0: no map)")
     ap.add_argument("--no-governor", action="store_true")
+    ap.add_argument("--breakdown", action="store_true", help="CPU time per part of a step")
     args = ap.parse_args()
     kwargs = {"mapper": args.mapper, "map_crop_cells": args.crop, "governor": not args.no_governor}
     one_env(kwargs, 0, 50)  # warm-up: compile (or load) the numba kernels
     print(f"load before: {os.getloadavg()[0]:.2f} (1 min average)")
+    if args.breakdown:
+        print(f"breakdown, seed {args.seeds[0]}, {args.steps} steps:")
+        breakdown(kwargs, args.seeds[0], args.steps)
     rates, cpu_rates = [], []
     for seed in args.seeds:
         wall, cpu, n = one_env(kwargs, seed, args.steps)
