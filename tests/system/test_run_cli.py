@@ -79,7 +79,13 @@ def test_ctrl_c_still_writes_everything(tmp_path: Path) -> None:
         cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
         env={**os.environ, "PYTHONUNBUFFERED": "1"},
     )  # fmt: skip
-    time.sleep(6.0)
+    # wait for the first tick (the recorder's part file), not a fixed time: set-up takes longer
+    # on a loaded machine, and Ctrl-C before the run starts is a plain exit 130
+    part = out / "telemetry.jsonl.part"
+    deadline = time.monotonic() + 120
+    while not part.exists() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.1)
+    time.sleep(2.0)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 0, err
