@@ -15,12 +15,14 @@ def shared_dir() -> Path:
 
 
 def parse_seeds(text: str) -> list[int]:
-    """'1-20', '1,4,7' or a mix ('1-3,9') → the list of seeds."""
-    out: list[int] = []
-    for part in text.split(","):
-        if "-" in part:
-            a, b = part.split("-")
-            out.extend(range(int(a), int(b) + 1))
-        elif part:
-            out.append(int(part))
-    return out
+    """'1-20', '1,4,7' or a mix ('1-3,9') → the list of seeds ('' → none); the parser of
+    `mazebot bench`, with ValueError for argparse."""
+    from mazebot.bench.worlds import parse_seeds as bench_seeds
+    from mazebot.errors import ConfigError
+
+    if not text.strip():
+        return []
+    try:
+        return bench_seeds(text)
+    except ConfigError as err:
+        raise ValueError(str(err)) from None
