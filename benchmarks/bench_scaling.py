@@ -8,8 +8,8 @@ Each variant runs the same sweep (random mazes `--seeds` × `--pairs`) with `maz
 a subprocess into its own output directory, timed from start to exit (worker start-up and the
 report included; `--worst 0`). `ray2` joins a private 2-CPU Ray head started beforehand
 (`mazebot.bench.ray_backend.LocalHead`; its start-up is reported apart). Prints runs per hour
-of each variant, the speed-ups, the load average around each, and whether the rows (without
-their timing fields) are identical across the variants.
+of each variant, the CPU time its runs got (as average cores), the speed-ups, the load average
+around each, and whether the rows (without their timing fields) are identical across them.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from mazebot.bench.results import comparable_rows
+from mazebot.bench.results import ResultsFile, comparable_rows
 
 MAZEBOT = [sys.executable, "-m", "mazebot"]
 
@@ -69,12 +69,15 @@ def main() -> None:
     for v in a.variants.split(","):
         results[v] = run_variant(a, v, root / v)
         rows[v] = comparable_rows(root / v / "results.jsonl")
+        raw = ResultsFile(root / v / "results.jsonl").load().values()
+        cpu = sum(float(x.get("cpu_s") or 0.0) for x in raw)
         r = results[v]
         print(f"{v}: {len(rows[v])} runs in {r['wall_s']:.1f} s = "
               f"{3600 * len(rows[v]) / r['wall_s']:.0f} runs/hour "
               f"(load {r['load_before']:.1f} -> {r['load_after']:.1f}"
               + (f", head start-up {r['head_startup_s']:.1f} s" if r["head_startup_s"] else "")
-              + ")", flush=True)  # fmt: skip
+              + f"); runs' CPU {cpu:.0f} s = {cpu / r['wall_s']:.2f} cores on average",
+              flush=True)  # fmt: skip
     names = list(results)
     base = names[0]
     for v in names[1:]:

@@ -35,7 +35,7 @@ def test_a_row_holds_the_runs_measures_and_no_per_tick_data(tmp_path: Path) -> N
     assert len(row["coverage_series"]) == 3  # t = 0, 5, 10 s
     assert row["coverage_series"][-1] <= row["coverage"] + 1e-4
     assert 0.0 < row["mean_speed_mps"] <= 0.25 and 0.0 <= row["fast_share"] <= 1.0
-    assert 0.0 < row["step_mean_ms"] <= row["step_max_ms"]
+    assert 0.0 < row["step_mean_ms"] <= row["step_max_ms"] and row["cpu_s"] > 0
     assert _strip(run_job(job)) == _strip(row)  # identical job, identical row
     assert not any(tmp_path.iterdir())  # nothing written without --keep
 

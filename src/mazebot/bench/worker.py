@@ -109,7 +109,7 @@ class _StepTimer:
 
 def run_job(job: Job, keep: str = "none", keep_dir: str | None = None) -> dict[str, Any]:
     """One full run of `job` through the runner's public API; its row (never raises)."""
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         from mazebot.config import config_from_dict
         from mazebot.runner import RunSpec, run_episode
@@ -149,6 +149,7 @@ def run_job(job: Job, keep: str = "none", keep_dir: str | None = None) -> dict[s
         "series_dt_s": SERIES_DT_S,
         **timer.stats(),
         "wall_s": round(time.perf_counter() - t0, 3),
+        "cpu_s": round(time.process_time() - c0, 3),
         "host": platform.node(),
         "pid": os.getpid(),
     }
