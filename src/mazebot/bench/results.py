@@ -71,6 +71,7 @@ class ResultsFile:
 
 TIMING_FIELDS = (
     "wall_s",
+    "cpu_s",
     "step_mean_ms",
     "step_max_ms",
     "host",
