@@ -127,7 +127,8 @@ def test_bag_play_into_the_explorer_slam_and_a_fresh_odom_node(
     assert len(t) > 0
     span = t[-1, 0] - t[0, 0]
     assert len(t) / span >= 18.0, (len(t), span)
-    assert np.all(t[:, 1] - t[:, 0] > 0.05)  # future-dated by the tolerance (0.1 s)
+    ahead_s = t[:, 1] - t[:, 0]  # stamp − the probe's clock on arrival (delivery takes some)
+    assert np.median(ahead_s) > 0.05 and ahead_s.max() > 0.09  # future-dated by the 0.1 s
     # the map and its stamps follow the bag's clock
     stamps = np.array(seen["map_stamps"])
     assert len(stamps) >= 5 and seen["map"]["frame"] == "map"
