@@ -1,0 +1,39 @@
+"""The brain under faults, in the real run loop: odometry jumps and resets are re-anchored so
+SLAM keeps its map and pose; the governor stops while it happens and the robot moves on."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from mazebot.config import MazebotConfig, with_overrides
+from mazebot.runner import Episode, RunSpec
+from mazebot.world.resolve import resolve_world
+
+
+def test_slam_keeps_its_map_and_pose_through_an_odometry_reset_and_a_jump(
+    tmp_path: Path,
+) -> None:
+    f = tmp_path / "odom.yaml"
+    f.write_text(
+        "version: 1\nfaults:\n  - {kind: odom_reset, at_s: 12}\n"
+        "  - {kind: odom_jump, at_s: 20, dx_m: 0.7, dy_m: -0.4, dyaw_deg: 35}\n"
+    )
+    cfg = with_overrides(MazebotConfig(), {"faults.file": str(f)})
+    ep = Episode(RunSpec(resolve_world(None, 2), cfg, "frontier", "slam", seed=2, time_s=32.0))
+    states: list[tuple[float, str]] = []
+    while ep.t_s < 32.0 - 1e-9 and not ep.done:
+        fr = ep.step()
+        states.append((fr.t_s, fr.safety_state["state"]))
+    res = ep.finish(0.0, "time")
+    jumps = [t for t, s in states if s == "odom_jump"]
+    assert jumps and 12.0 <= jumps[0] <= 12.2 and any(20.0 <= t <= 20.2 for t in jumps)
+    assert len(jumps) <= 2 * 6 + 2  # held ≈ 0.5 s each time, then released
+    assert res.measures["maps_lost"] == 0
+    assert res.measures["fault_recovery_max_s"] is not None
+    assert res.measures["fault_recovery_max_s"] <= 5.0
+    last = res.trajectory[-1]
+    true_map = ep.start.inverse().compose(type(ep.start)(last[1], last[2], last[3]))
+    err = math.hypot(true_map.x_m - last[7], true_map.y_m - last[8])
+    assert err < 0.15  # the estimate did not follow the jumped odometry
+    assert res.measures["violations"] == 0
