@@ -100,3 +100,16 @@ def test_never_looser_than_the_governor() -> None:
         assert abs(out.twist.linear_x) <= abs(v) + 1e-12
     assert g.step(GovernorOutput(Twist(), "time_limit", "x"), obs(t + 0.1), t + 0.1,
                   odom_fault="jump").state == "time_limit"  # fmt: skip
+
+
+def test_a_bumper_judged_stuck_is_hidden_from_the_strategy_until_it_releases() -> None:
+    g = guard()
+    left = (True, False, False)
+    assert g.strategy_bumpers(left) == left  # not judged yet: the strategy sees the press
+    g.step(gov(0.0, "bumper"), obs(0.0, left), 0.0)
+    t = CFG.recovery.bumper_stuck_s
+    assert g.step(gov(0.0, "bumper"), obs(t, left), t).state == "bumper_stuck"
+    assert g.strategy_bumpers(left) == (False, False, False)
+    assert g.strategy_bumpers((True, True, False)) == (False, True, False)  # a new press shows
+    assert g.strategy_bumpers((False, False, False)) == (False, False, False)  # released
+    assert g.strategy_bumpers(left) == left  # a later press is seen again

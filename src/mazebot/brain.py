@@ -21,7 +21,7 @@ says so (`maps_lost`), starts a new map and restarts the strategy on it.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -149,7 +149,9 @@ class Brain:
         if command is not None:
             out = StrategyOutput(command, "exploring")
         elif self.strategy is not None:
-            out = self.strategy.step(obs, grid, t_s)
+            seen_bumpers = self.guard.strategy_bumpers(bumpers)
+            strategy_obs = obs if seen_bumpers == bumpers else replace(obs, bumpers=seen_bumpers)
+            out = self.strategy.step(strategy_obs, grid, t_s)
         else:
             raise ValueError("a Brain without a strategy needs the command to decide on")
         gov = self.governor.step(obs, grid, out.twist, t_s)

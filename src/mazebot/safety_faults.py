@@ -15,6 +15,8 @@ still holds. In priority order, below the time limit:
    speed for ``recovery.lag_hold_s``, so travel between decisions can never break the rule.
 5. ``bumper_stuck`` — a bumper pressed for ``recovery.bumper_stuck_s`` while the scan sees
    nothing within 0.3 m ahead: named as suspect; the bumper rule (no forward motion) stays.
+   `strategy_bumpers` then hides it from the strategy until it releases, so a strategy does not
+   keep backing away and marking phantom contacts (the governor still sees it).
 
 No clock, no I/O.
 """
@@ -45,6 +47,18 @@ class FaultGuard:
         self._late_until_s = -math.inf
         self._late_reason = ""
         self._pressed_since: float | None = None
+        self._stuck = (False, False, False)  # judged stuck, hidden from the strategy
+
+    def strategy_bumpers(self, bumpers: tuple[bool, bool, bool]) -> tuple[bool, bool, bool]:
+        """The bumpers as the strategy should see them: those judged stuck read released."""
+        self._stuck = (
+            self._stuck[0] and bumpers[0], self._stuck[1] and bumpers[1],
+            self._stuck[2] and bumpers[2],
+        )  # fmt: skip
+        return (
+            bumpers[0] and not self._stuck[0], bumpers[1] and not self._stuck[1],
+            bumpers[2] and not self._stuck[2],
+        )  # fmt: skip
 
     def step(
         self,
@@ -103,6 +117,8 @@ class FaultGuard:
                 "no forward motion"
             )
             tele.update(state="bumper_stuck", reason=reason)
+            b = obs.bumpers
+            self._stuck = (bool(b[0]), bool(b[1]), bool(b[2]))
             return GovernorOutput(gov.twist, "bumper_stuck", reason, tele)
         if tele is not gov.telemetry and "map_contradiction" in tele:
             return GovernorOutput(gov.twist, gov.state, gov.reason, tele)

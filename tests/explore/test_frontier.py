@@ -69,6 +69,22 @@ def test_strategy_backs_off_after_a_bump() -> None:
     assert out.status == "bumper" and out.twist.linear_x < 0
 
 
+@pytest.mark.parametrize(("range_m", "kept"), [(3.0, False), (0.3, True), (math.nan, True)])
+def test_a_contact_point_the_scan_sees_through_is_forgotten(range_m: float, kept: bool) -> None:
+    from mazebot.sim.laser import scan_from_config
+
+    cfg = MazebotConfig()
+    s = make_strategy("frontier", cfg, np.random.default_rng(0))
+    press = Observation(5.0, Odometry(5.0, Pose2D()), None, False, (False, True, False), Pose2D())
+    s.step(press, corridor(), 5.0)
+    assert s.bumps == [(pytest.approx(0.2), pytest.approx(0.0))]
+    # later, from 0.5 m behind, the centre beam reads `range_m` (a stuck bumper: 3 m)
+    scan = scan_from_config(cfg.laser, 9.0, np.full(cfg.laser.beams, range_m))
+    at = Pose2D(-0.5, 0.0, 0.0)
+    s.step(Observation(9.0, Odometry(9.0, at), scan, True, (False,) * 3, at), corridor(), 9.0)
+    assert bool(s.bumps) == kept
+
+
 def test_explores_a_small_maze_and_says_done() -> None:
     world = World(3.0, 3.0, (Box(1.5, 1.5, 1.2, 0.3, 0.0),), Pose2D(0.5, 0.5, 0.0), "small")
     r = run_episode(RunSpec(world, strategy="frontier", mapper="truth", seed=1, time_s=300))

@@ -10,7 +10,9 @@ this strategy plans on the map the mapper builds. It
 - follows the path with pure pursuit (`lookahead_m`), turning in place when the path lies
   behind; the safety governor sets the speed near walls;
 - on arrival turns to look at the unknown the frontier borders;
-- after a bump backs off, blacklists the goal and re-plans; a goal with no progress for
+- after a bump backs off, blacklists the goal and re-plans; a remembered contact point that a
+  later scan sees through (a return well beyond it, as after a stuck bumper) is forgotten; a
+  goal with no progress for
   `progress_timeout_s` is blacklisted too;
 - when every frontier left has failed, forgets the failures and tries again (`retries` times);
 - reports "done" when a full look around finds no frontier left to try.
@@ -30,6 +32,8 @@ from mazebot.explore.frontier_search import Frontier, SearchResult, search
 from mazebot.explore.pursuit import pursue
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Twist, wrap_angle
+
+BUMP_SEEN_THROUGH_M = 0.3  # a return this far beyond a contact point: nothing is there
 
 
 @dataclass(frozen=True, slots=True)
@@ -66,6 +70,8 @@ class FrontierExplorer:
     # -- the state machine ---------------------------------------------------------------
     def step(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> StrategyOutput:
         c = self.cfg
+        if self.bumps and obs.scan is not None and obs.scan_is_new:
+            self._forget_bumps_seen_through(obs)
         if any(obs.bumpers) and t_s >= self.backup_until_s:
             self.backup_until_s = t_s + c.backup_s
             self._remember_bump(obs)
@@ -104,6 +110,22 @@ class FrontierExplorer:
                 a = p.yaw_rad + rel
                 self.bumps.append((p.x_m + 0.2 * math.cos(a), p.y_m + 0.2 * math.sin(a)))
         self.bumps = self.bumps[-200:]
+
+    def _forget_bumps_seen_through(self, obs: Observation) -> None:
+        """Drop contact points the scan sees past by more than `BUMP_SEEN_THROUGH_M`."""
+        scan, p = obs.scan, obs.pose
+        assert scan is not None
+        b = np.asarray(self.bumps)
+        dx, dy = b[:, 0] - p.x_m, b[:, 1] - p.y_m
+        d = np.hypot(dx, dy)
+        rel = (np.arctan2(dy, dx) - p.yaw_rad + np.pi) % (2 * np.pi) - np.pi
+        i = np.round((rel - scan.angle_min) / scan.angle_increment)
+        inside = (i >= 0) & (i < len(scan.ranges))
+        r = np.full(len(b), np.nan)
+        r[inside] = np.asarray(scan.ranges)[i[inside].astype(np.int64)]
+        keep = ~(np.isfinite(r) & (r > d + BUMP_SEEN_THROUGH_M))
+        if not keep.all():
+            self.bumps = [xy for xy, k in zip(self.bumps, keep, strict=True) if k]
 
     def _look(self, obs: Observation) -> Twist | None:
         yaw = obs.pose.yaw_rad
