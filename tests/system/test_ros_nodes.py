@@ -113,3 +113,19 @@ def test_explorer_drives_the_simulated_turtlebot_over_ros(roscore: dict, tmp_pat
     assert seen["silent_cmd"] > 10 and seen["silent_moving"] == 0
     assert seen["status"][-1] == "stale_odom"
     assert (tmp_path / "map" / "map.yaml").is_file()  # saved on shutdown
+
+
+def test_bad_parameters_and_an_unwritable_map_dir_are_one_line(
+    roscore: dict, tmp_path: Path
+) -> None:
+    (tmp_path / "a_file").write_text("")
+    cases = [
+        (["--map-dir", str(tmp_path / "a_file" / "maps")], "~map_dir / --map-dir: cannot write"),
+        (["_time_limit:=soon", "__name:=bad1"], "parameter ~time_limit: expected a number"),
+        (["_strategy:=frontierr", "__name:=bad2"], "(did you mean 'frontier'?)"),
+    ]
+    for args, words in cases:
+        p = subprocess.run([sys.executable, "-m", "mazebot", "ros", "explore", *args],
+                           env=roscore, capture_output=True, text=True, timeout=120)  # fmt: skip
+        assert p.returncode == 2 and words in p.stderr, (args, p.stderr)
+        assert p.stderr.count("\n") == 1 and "Traceback" not in p.stderr

@@ -20,6 +20,7 @@ timers and bookkeeping; every decision is the brain's.
 from __future__ import annotations
 
 import json
+import os
 import threading
 import time
 from pathlib import Path
@@ -285,8 +286,12 @@ class ExplorerNode:
         from mazebot.record.mapfile import write_map
 
         d = Path(self.s.map_dir).expanduser()
-        d.mkdir(parents=True, exist_ok=True)
-        pgm, yml = write_map(self.brain.mapper.grid(), d)
+        try:
+            d.mkdir(parents=True, exist_ok=True)
+            pgm, yml = write_map(self.brain.mapper.grid(), d)
+        except OSError as err:
+            self.rospy.logerr(f"mazebot: ended ({reason}); cannot save the map in {d}: {err}")
+            return
         odom = self.odom
         mount = self.mount
         report = {
@@ -306,6 +311,24 @@ class ExplorerNode:
         self.rospy.loginfo(f"mazebot: ended ({reason}); saved {yml} and {pgm.name}")
 
 
+def check_map_dir(map_dir: str) -> None:
+    """Fail at the start, not at the end, when the map cannot be saved where asked."""
+    if not map_dir:
+        return
+    from mazebot.errors import ConfigError
+
+    d = Path(map_dir).expanduser()
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+        probe = d / f".mazebot-write-test-{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as err:
+        raise ConfigError(
+            f"~map_dir / --map-dir: cannot write the map to {d} ({err.strerror}); pick another folder"
+        ) from None
+
+
 def run_explorer(config: MazebotConfig, settings: ExploreSettings, argv: list[str]) -> None:
     from mazebot.plugins import check_mapper, check_strategy
     from mazebot.ros.params import read_settings
@@ -320,6 +343,7 @@ def run_explorer(config: MazebotConfig, settings: ExploreSettings, argv: list[st
         from mazebot.errors import ConfigError
 
         raise ConfigError("~mapper / --mapper: 'truth' exists only in simulation; use slam or odom")
+    check_map_dir(settings.map_dir)
     node = ExplorerNode(config, settings)
     rospy.loginfo(
         f"mazebot explorer: strategy {settings.strategy}, mapper {settings.mapper}, "

@@ -8,7 +8,7 @@ comes from the simulator's stream of `seed_streams(seed)`, as in `mazebot run`).
 
 Time: with `/use_sim_time` true (the shipped launch file sets it) the node *is* the clock — it
 publishes `/clock` (simulated time from `BAG_EPOCH_S`, advancing `speed` robot seconds per wall
-second) and stamps everything with it, so the explorer's timers and RViz follow the simulation.
+second, `CLOCK_STEPS` times per step) and stamps everything with it, so the explorer's timers and RViz follow the simulation.
 Without it, stamps are the wall clock and one tick is paced per `sim.dt_s / speed` wall seconds.
 """
 
@@ -30,6 +30,7 @@ from mazebot.ros.kobuki import bumper_event_class
 from mazebot.sim.simulator import Simulator
 from mazebot.world.model import World
 
+CLOCK_STEPS = 4  # /clock messages per simulator step
 LASER_HEIGHT_M = 0.287  # camera_rgb_frame above base_footprint (turtlebot kinect urdf)
 
 
@@ -94,21 +95,33 @@ class SimNode:
         for ev in st.bumper_events:
             self.bump_pub.publish(convert.bumper_to_ros(ev, self.cls["bump"]))
 
+    def _sleep_until(self, t_wall: float) -> float:
+        lag = t_wall - time.monotonic()
+        if lag > 0:
+            time.sleep(lag)
+            return t_wall
+        return time.monotonic()  # fell behind: don't race to catch up
+
     def spin(self) -> None:
-        """Step at `speed` × real time until ROS shuts down (wall-clock pacing: this is the clock)."""
-        period_s = self.config.sim.dt_s / self.speed
+        """Step at `speed` × real time until ROS shuts down (wall-clock pacing: this is the clock).
+
+        `/clock` ticks `CLOCK_STEPS` times per step, so a listener's 20 Hz timer — the
+        explorer's `map → odom` — finds a new time at each of its periods.
+        """
+        dt_s = self.config.sim.dt_s
+        n = CLOCK_STEPS if self.clock_pub is not None else 1
+        period_s = dt_s / self.speed / n
         if self.clock_pub is not None:  # time starts before the first tick
             self.clock_pub.publish(self.cls["clock"](clock=self._stamp(0.0)))
         self.publish_static()
         t_next = time.monotonic()
         while not self.rospy.is_shutdown():
             self.tick()
-            t_next += period_s
-            lag = t_next - time.monotonic()
-            if lag > 0:
-                time.sleep(lag)
-            else:
-                t_next = time.monotonic()  # fell behind: don't race to catch up
+            for k in range(1, n + 1):
+                t_next = self._sleep_until(t_next + period_s)
+                if k < n and self.clock_pub is not None:
+                    t = self._stamp(self.step.t_s + k * dt_s / n)
+                    self.clock_pub.publish(self.cls["clock"](clock=t))
 
 
 def run_sim(world: World, config: MazebotConfig, seed: int, speed: float, argv: list[str]) -> None:
