@@ -58,7 +58,7 @@ def test_shifting_the_truth_by_20cm_hurts_precision_and_false_free(truth: Ground
     m = map_measures(truth, shifted)
     assert m.wall_precision < 0.8
     assert m.false_free_cells > 0
-    assert m.coverage < 0.95
+    assert m.coverage < 0.97  # the cells within 0.10 m of a surface do not count
 
 
 def test_occupied_cells_far_beyond_the_wall_are_imprecise(truth: GroundTruth) -> None:

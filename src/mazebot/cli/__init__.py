@@ -1,4 +1,4 @@
-"""The `mazebot` command line (typer): run, bench, slam, world, monitor.
+"""The `mazebot` command line (typer): run, bench, slam, world, monitor, bound.
 
 A thin adapter: it parses options, calls the core and writes outputs. Every error a user can
 cause — a `MazebotError` or a usage error (unknown option, bad value) — is printed as one line
@@ -26,9 +26,9 @@ app = typer.Typer(
 
 
 def _register() -> None:
-    from mazebot.cli import bench, monitor, ros, run, slam, world
+    from mazebot.cli import bench, bound, monitor, ros, run, slam, world
 
-    for mod in (run, bench, world, slam, monitor, ros):
+    for mod in (run, bench, world, slam, monitor, ros, bound):
         mod.register(app)
 
 

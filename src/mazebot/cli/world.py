@@ -50,11 +50,20 @@ def random_cmd(
     png: Path | None = typer.Option(
         None, "--png", help="Also draw the maze into this PNG.", show_default="no picture"
     ),
+    kind: str = typer.Option(
+        "contest", "--kind", help="contest | spiral | dense | corridors (maze class)."
+    ),
 ) -> None:
-    """Draw a random 4.87 x 4.87 m contest maze with a reachable start."""
-    from mazebot.world.random_maze import random_world
+    """Draw a random 4.87 x 4.87 m maze (contest class by default) with a reachable start."""
+    from mazebot.errors import did_you_mean
+    from mazebot.world.random_kinds import KINDS, kind_world
 
-    world = random_world(seed)
+    if kind not in KINDS:
+        raise WorldError(
+            f"--kind: unknown maze kind '{kind}'{did_you_mean(kind, KINDS)}; "
+            f"choose one of {', '.join(KINDS)}"
+        )
+    world = kind_world(kind, seed)
     save_world(world, _yaml_output(output))
     if png is not None:
         from mazebot.world.render import render_world

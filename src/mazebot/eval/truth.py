@@ -2,8 +2,9 @@
 
 `GroundTruth(world, start)` rasterises the world at `resolution_m` (0.05 m default) over the
 arena plus a border, with the exact signed distance of every cell centre. Explorable cells are
-the free cells 4-connected to the start cell; surface cells are obstacle cells (walls included)
-4-adjacent to an explorable cell. `link(grid)` precomputes, for one map geometry, which map cell
+those of `mazebot.eval.explorable` (free, ≥ 0.10 m from every surface, in line of sight of a
+pose the robot reaches through passages ≥ 0.42 m: the cells the lower bound counts); surface
+cells are obstacle cells (walls included) 4-adjacent to a free cell seen from such a pose. `link(grid)` precomputes, for one map geometry, which map cell
 each truth cell falls in and where every map cell centre lies relative to the true obstacles
 (outside the arena is solid; only its first 0.10 m counts as wall for precision), so that the
 measures themselves are a few array lookups (cheap enough to evaluate every second of a run).
@@ -17,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
+from mazebot.eval.explorable import explorable_cells
 from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from mazebot.msgs import Pose2D
 from mazebot.world.model import World, distance_to_obstacles
@@ -48,12 +50,11 @@ class GroundTruth:
         self.cx, self.cy = np.meshgrid(xs, ys)
         self.sd = distance_to_obstacles(world, self.cx, self.cy)
         free = self.sd > 0.0
-        labels, _ = ndimage.label(free)
-        sr = int((start.y_m - self.origin) // resolution_m)
-        sc = int((start.x_m - self.origin) // resolution_m)
-        lab = labels[sr, sc]
-        self.explorable = (labels == lab) if lab > 0 else np.zeros_like(free)
-        grown = ndimage.binary_dilation(self.explorable)  # 4-connected cross
+        self.analysis = explorable_cells(self.sd, resolution_m, self.origin, (start.x_m, start.y_m))
+        self.explorable = self.analysis.counted
+        # every free cell seen from a reachable pose, up to the surfaces: whose walls count
+        self.seen_free = free & np.isfinite(self.analysis.first_view_m)
+        grown = ndimage.binary_dilation(self.seen_free)  # 4-connected cross
         self.surface = grown & ~free
         self._link: MapLink | None = None
 
@@ -132,7 +133,7 @@ class GroundTruth:
         return self._link
 
     def as_grid(self, resolution_m: float = 0.05, size_m: float = 16.0) -> OccupancyGrid:
-        """The perfect map in the map frame: explorable space free, a one-cell obstacle skin
+        """The perfect map in the map frame: the free space in sight free, a one-cell obstacle skin
         occupied, everything else unknown (the oracle map; also the measures' own check)."""
         n = int(math.ceil(size_m / resolution_m))
         o = -0.5 * n * resolution_m
@@ -143,7 +144,7 @@ class GroundTruth:
         row = np.floor((wy - self.origin) / self.res).astype(np.int64)
         inside = (row >= 0) & (row < self.sd.shape[0]) & (col >= 0) & (col < self.sd.shape[1])
         rr, cc = np.where(inside, row, 0), np.where(inside, col, 0)
-        explorable = inside & self.explorable[rr, cc]
+        explorable = inside & self.seen_free[rr, cc]
         sd = distance_to_obstacles(self.world, wx, wy)
         data = np.full(mx.shape, UNKNOWN, dtype=np.int8)
         data[(sd <= 0) & (sd > -resolution_m) & inside & self.surface[rr, cc]] = OCCUPIED

@@ -1,0 +1,43 @@
+"""`mazebot bound WORLD`: the physical lower bound on the time to map a world.
+
+A thin adapter over `mazebot.eval.explorable`: for the world's start (or `--start`, or a seeded
+random start, as `mazebot run` picks it) it prints how many cells are explorable and the times
+before which no strategy can have seen 95 %, 99 % and all of them, driving at the contest's
+0.25 m/s with a 360° sensor and free rotation.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from mazebot.errors import ConfigError
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("bound")
+    def bound_cmd(
+        world: Annotated[Path, typer.Argument(help="world file (.yaml or Gazebo .world)")],
+        start: Annotated[str | None, typer.Option(help="start pose 'x,y,yaw_deg'")] = None,
+        seed: Annotated[int, typer.Option(help="seed of the start when the world has none")] = 0,
+        speed: Annotated[float, typer.Option(help="top speed, m/s")] = 0.25,
+    ) -> None:
+        """Print the lower bound on t95 / t99 for a world and a start."""
+        from mazebot.cli.run import parse_start, resolve_world
+        from mazebot.eval.explorable import PASSAGE_M, lower_bound
+        from mazebot.eval.truth import GroundTruth
+
+        if not speed > 0:
+            raise ConfigError(f"--speed: must be a positive speed in m/s, got {speed}")
+        w = resolve_world(world, seed, parse_start(start))
+        assert w.start is not None
+        lb = lower_bound(GroundTruth(w, w.start).analysis, speed)
+        s = w.start
+        typer.echo(
+            f"{w.name}: start ({s.x_m:g}, {s.y_m:g}), {lb.cells} explorable cells "
+            f"(0.05 m, seen from poses reachable through passages >= {PASSAGE_M:g} m)\n"
+            f"lower bound at {speed:g} m/s: t95 {lb.t95_s:.1f} s, t99 {lb.t99_s:.1f} s, "
+            f"all {lb.t100_s:.1f} s"
+        )
