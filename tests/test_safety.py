@@ -67,22 +67,34 @@ def test_open_space_passes_under_max_speed():
     assert out.state == "ok" and out.twist == FAST
 
 
+# how far ahead along the motion the governor looks: 2 ticks at 0.25 m/s + braking to 0.1 m/s
+LOOK_M = 2 * 0.25 * 0.1 + (0.25**2 - 0.1**2) / 2.0
+NEED_M = CFG.contest.near_distance_m + CFG.safety.near_margin_m
+
+
 def test_wall_ahead_in_scan_slows_before_near():
     g = Governor(governor_sections(CFG))
-    # the laser sits 0.087 m behind the centre: a 0.65 m return is 0.563 m from the centre,
-    # 0.385 m from the edge — not near yet, but within the margin + braking: slow now.
-    out = g.step(obs(0.0, scan=make_scan(0.0, 0.65)), free_grid(), FAST, 0.0)
-    assert out.telemetry["clearance_scan_m"] == pytest.approx(0.385, abs=1e-3)
+    # the laser sits 0.087 m behind the centre: a 0.60 m return is 0.513 m from the centre,
+    # 0.335 m from the edge — not near yet, but it will be before a slow-down takes hold.
+    out = g.step(obs(0.0, scan=make_scan(0.0, 0.60)), free_grid(), FAST, 0.0)
+    assert out.telemetry["clearance_scan_m"] == pytest.approx(0.335 - LOOK_M, abs=1e-3)
     assert out.state == "limited"
     assert out.twist.linear_x <= CFG.contest.near_speed_mps
     # the wall leaves the 60° view (the robot turned): it is remembered in the odom frame...
     out = g.step(obs(0.1, scan=make_scan(0.1, 1.5)), free_grid(), FAST, 0.1)
     assert out.state == "limited"
-    assert out.telemetry["clearance_memory_m"] == pytest.approx(0.385, abs=0.02)
+    assert out.telemetry["clearance_memory_m"] == pytest.approx(0.335 - LOOK_M, abs=0.02)
     # ...for memory_s, then forgotten
     t = CFG.safety.memory_s + 0.2
     out = g.step(obs(t, scan=make_scan(t, 1.5)), free_grid(), FAST, t)
     assert out.state == "ok"
+
+
+def test_a_wall_far_enough_ahead_allows_the_top_speed():
+    g = Governor(governor_sections(CFG))
+    r = 0.178 + 0.087 + NEED_M + LOOK_M + 0.02  # just beyond the slow-down distance
+    out = g.step(obs(0.0, scan=make_scan(0.0, r)), free_grid(), FAST, 0.0)
+    assert out.state == "ok" and out.twist == FAST
 
 
 def test_memory_follows_the_odometry_frame():
@@ -91,7 +103,7 @@ def test_memory_follows_the_odometry_frame():
     # 0.4 m further on, facing the same way, the wall is 0.513 m from the centre
     moved = obs(0.1, pose=Pose2D(0.4, 0.0, 0.0), scan=make_scan(0.1, 3.0))
     out = g.step(moved, free_grid(), FAST, 0.1)
-    assert out.telemetry["clearance_memory_m"] == pytest.approx(0.513 - 0.178, abs=0.02)
+    assert out.telemetry["clearance_memory_m"] == pytest.approx(0.513 - 0.178 - LOOK_M, abs=0.02)
     assert out.state == "limited"
 
 
@@ -101,6 +113,20 @@ def test_wall_beside_known_only_from_map_slows_and_reverse_counts():
     out = g.step(obs(0.0), grid, Twist(-0.2, 0.0), 0.0)
     assert out.state == "limited"
     assert out.twist.linear_x == pytest.approx(-CFG.contest.near_speed_mps * 0.95)
+    out = g.step(obs(0.1), grid, FAST, 0.1)
+    assert out.state == "limited" and out.twist.linear_x <= CFG.contest.near_speed_mps
+
+
+def test_driving_along_a_wall_beyond_the_rule_keeps_the_top_speed():
+    g = Governor(governor_sections(CFG))
+    # a wall parallel to the heading, its near face 0.178 + 0.34 m from the centre: the edge
+    # stays 0.34 m (> 0.25 + margin) from it however far the robot drives on
+    grid = with_box(free_grid(), -2.0, 2.0, 0.55, 0.7)
+    out = g.step(obs(0.0), grid, FAST, 0.0)
+    assert out.state == "ok" and out.twist == FAST
+    # reversing is always slow: nothing behind is in view
+    out = g.step(obs(0.1), grid, Twist(-0.2, 0.0), 0.1)
+    assert out.state == "limited" and out.twist.linear_x >= -CFG.contest.near_speed_mps
 
 
 def test_unknown_cells_near_count_as_obstacles_but_not_under_the_footprint():

@@ -20,6 +20,7 @@ from mazebot.errors import ConfigError, did_you_mean
 from mazebot.explore.base import Strategy
 from mazebot.explore.frontier import FrontierExplorer
 from mazebot.explore.grid import GridExplorer
+from mazebot.explore.nbv import NbvExplorer
 from mazebot.explore.wall import WallFollower
 from mazebot.explore.wander import Wander
 from mazebot.mapping.base import Mapper
@@ -32,6 +33,9 @@ StrategyBuilder = Callable[[MazebotConfig, np.random.Generator], Strategy]
 MapperBuilder = Callable[[MazebotConfig, np.random.Generator], Mapper]
 
 STRATEGIES: Mapping[str, StrategyBuilder] = {
+    "nbv": lambda c, rng: NbvExplorer(c.strategies.nbv, c.laser, rng),
+    # the explore_lite-style reference (the default before nbv), under both names
+    "explore_lite": lambda c, rng: FrontierExplorer(c.strategies.frontier, rng),
     "frontier": lambda c, rng: FrontierExplorer(c.strategies.frontier, rng),
     "grid": lambda c, rng: GridExplorer(c.strategies.grid, c.contest, rng),
     "wall": lambda c, rng: WallFollower(c.strategies.wall, c.robot, c.laser, rng),
@@ -43,7 +47,7 @@ MAPPERS: Mapping[str, MapperBuilder] = {
     "truth": lambda c, rng: TruthMapper(c.mapper, c.laser, rng),
 }
 # The defaults of `mazebot run`, `mazebot ros explore` and `RunSpec` alike.
-DEFAULT_STRATEGY = "frontier"
+DEFAULT_STRATEGY = "nbv"
 DEFAULT_MAPPER = "slam"
 
 

@@ -16,14 +16,16 @@ the twist to send and why. Guarantees, in priority order:
    and reversing at the near speed stay allowed so the robot can get away from a wall it is
    facing; if it lasts ``safety.nan_scan_stop_s`` the robot stops entirely.
 6. the contest speed rule — always |v| ≤ max_speed; |v| ≤ near_speed when the robot's edge may
-   be within ``near_distance_m`` of an obstacle *by the next ticks*. The clearance estimate is the
-   smaller of (a) the current scan (NaN beams count as obstacles at range_min) and (b) the map
-   around the pose: occupied cells, and unknown cells when ``unknown_is_obstacle`` (memory of
-   walls beside and behind, which the 60° Kinect no longer sees) and (c) the scan returns of the
-   last ``memory_s`` seconds kept in the odometry frame (the same walls with only seconds of
-   drift: after a long odometry drift the map may place them far off). The robot slows when that
-   clearance is under near_distance + near_margin + horizon travel + the braking distance at
-   1 m/s², so it is slow *before* it is near, forwards or backwards (``limited``).
+   be within ``near_distance_m`` + ``near_margin_m`` of a remembered obstacle *by the time a
+   slow-down takes hold*: the clearance is taken at the centre and at points ahead along the
+   direction of travel, up to ``horizon_ticks`` of travel at max speed plus the braking distance
+   at the base's deceleration. Remembered obstacles are (a) the current scan (NaN beams count
+   as obstacles at range_min), (b) the map's occupied cells, and unknown cells when
+   ``unknown_is_obstacle`` (on by default: a strategy that turns and drives into space the 60°
+   sensor never saw would otherwise break the rule; strategies that plan, as `nbv`, keep
+   their fast routes away from unknown cells anyway) and (c) the scan returns of the last ``memory_s`` seconds kept
+   in the odometry frame (walls beside the robot with only seconds of drift). Reversing is
+   always at the near speed: nothing behind is ever in view (``limited``).
 
 The limits commanded sit ``speed_margin_frac`` under the rule's. No clock, no I/O.
 """
@@ -64,8 +66,11 @@ class GovernorOutput:
     telemetry: dict[str, Any] = field(default_factory=dict)
 
 
-def scan_clearance_m(obs: Observation, config: GovernorSections) -> float:
-    """Edge-to-obstacle distance seen in the current scan (inf without a scan or a return)."""
+def scan_clearance_m(
+    obs: Observation, config: GovernorSections, ahead_m: tuple[float, ...] = (0.0,)
+) -> float:
+    """Edge-to-obstacle distance seen in the current scan (inf without a scan or a return),
+    the smallest over the robot's centre moved `ahead_m` along its heading."""
     scan = obs.scan
     if scan is None or len(scan.ranges) == 0:
         return math.inf
@@ -78,8 +83,9 @@ def scan_clearance_m(obs: Observation, config: GovernorSections) -> float:
     if not np.any(pick):
         return math.inf
     mx = config.laser.mount_x_m
-    d = np.hypot(mx + rr[pick] * np.cos(a[pick]), rr[pick] * np.sin(a[pick]))
-    return float(np.min(d)) - config.robot.radius_m
+    px, py = mx + rr[pick] * np.cos(a[pick]), rr[pick] * np.sin(a[pick])
+    d = min(float(np.min(np.hypot(px - s, py))) for s in ahead_m)
+    return d - config.robot.radius_m
 
 
 def scan_points_odom(obs: Observation, config: GovernorSections, stride: int) -> np.ndarray:
@@ -103,11 +109,16 @@ def scan_points_odom(obs: Observation, config: GovernorSections, stride: int) ->
 
 
 def map_clearance_m(
-    pose: Pose2D, grid: OccupancyGrid, config: GovernorSections, reach_m: float
+    pose: Pose2D,
+    grid: OccupancyGrid,
+    config: GovernorSections,
+    reach_m: float,
+    ahead_m: tuple[float, ...] = (0.0,),
 ) -> float:
     """Edge distance to the nearest occupied (or unknown, if so configured) map cell within
-    ``reach_m`` of the centre; inf when there is none. Unknown cells under the footprint are
-    ignored (the robot stands there); occupied ones are not."""
+    ``reach_m`` of the centre, the smallest over the centre moved ``ahead_m`` along the heading;
+    inf when there is none. Unknown cells under the footprint are ignored (the robot stands
+    there); occupied ones are not."""
     res = grid.resolution_m
     cells = grid.window(pose.x_m, pose.y_m, reach_m)
     if cells is None:
@@ -123,7 +134,15 @@ def map_clearance_m(
     mask &= dist <= reach_m
     if not np.any(mask):
         return math.inf
-    return float(np.min(dist[mask])) - res * math.sqrt(0.5) - radius
+    gx, gy = (
+        np.broadcast_to(xs[None, :], win.shape)[mask],
+        np.broadcast_to(ys[:, None], win.shape)[mask],
+    )
+    c, sn = math.cos(pose.yaw_rad), math.sin(pose.yaw_rad)
+    best = min(
+        float(np.min(np.hypot(gx - (pose.x_m + s * c), gy - (pose.y_m + s * sn)))) for s in ahead_m
+    )
+    return best - res * math.sqrt(0.5) - radius
 
 
 class Governor:
@@ -141,6 +160,8 @@ class Governor:
         self._last_cmd = Twist()
         self._memory = ScanMemory(self.config.safety.memory_s)
 
+    _ahead_m: tuple[float, ...] = (0.0,)
+
     def _memory_clearance_m(self, obs: Observation, t_s: float) -> float:
         """Edge distance to the scan returns of the last ``memory_s`` seconds, kept in the
         odometry frame: walls beside the robot that it saw coming, with only seconds of
@@ -151,7 +172,9 @@ class Governor:
         if obs.scan is not None and obs.scan_is_new:
             self._memory.add(t_s, scan_points_odom(obs, self.config, sc.memory_stride))
         p = obs.odom.pose
-        return self._memory.nearest_m(p.x_m, p.y_m, t_s) - self.config.robot.radius_m
+        c, sn = math.cos(p.yaw_rad), math.sin(p.yaw_rad)
+        d = min(self._memory.nearest_m(p.x_m + s * c, p.y_m + s * sn, t_s) for s in self._ahead_m)
+        return d - self.config.robot.radius_m
 
     # -- helpers -------------------------------------------------------------------------
     def _braking_m(self, v0: float) -> float:
@@ -220,17 +243,20 @@ class Governor:
         # 6. the speed rule (computed first; states below override its name). The robot may be
         # at up to max speed by the next tick, so the horizon and braking use that bound.
         vmax = con.max_speed_mps
-        need = (
-            con.near_distance_m
-            + sc.near_margin_m
-            + sc.horizon_ticks * vmax * cfg.sim.dt_s
-            + self._braking_m(vmax)
-        )
-        d_scan = scan_clearance_m(obs, cfg)
-        d_map = map_clearance_m(obs.pose, grid, cfg, need + cfg.robot.radius_m + grid.resolution_m)
+        need = con.near_distance_m + sc.near_margin_m
+        v_want = float(desired.linear_x) if math.isfinite(desired.linear_x) else 0.0
+        # where the centre may be by the time a slow-down takes hold: this tick and the next
+        # `horizon_ticks` at up to max speed plus the braking distance, along the way it drives
+        look = sc.horizon_ticks * vmax * cfg.sim.dt_s + self._braking_m(vmax)
+        sign = -1.0 if v_want < 0 else 1.0
+        self._ahead_m = tuple(sign * look * f for f in (0.0, 0.5, 1.0))
+        d_scan = scan_clearance_m(obs, cfg, self._ahead_m)
+        reach = need + look + cfg.robot.radius_m + grid.resolution_m
+        d_map = map_clearance_m(obs.pose, grid, cfg, reach, self._ahead_m)
         d_mem = self._memory_clearance_m(obs, t_s)
         clearance = min(d_scan, d_map, d_mem)
-        near = clearance <= need
+        # the Kinect sees nothing behind: reversing is always at the near speed
+        near = clearance <= need or v_want < 0
         k = 1.0 - sc.speed_margin_frac
         cap = (con.near_speed_mps if near else con.max_speed_mps) * k
         tele.update(
@@ -247,11 +273,12 @@ class Governor:
         state, reason = "ok", ""
         if abs(v) > cap:
             state = "limited"
-            reason = (
-                f"near an obstacle (clearance {clearance:.2f} m ≤ {need:.2f} m)"
-                if near
-                else "above the contest speed limit"
-            )
+            if clearance <= need:
+                reason = f"near an obstacle (clearance {clearance:.2f} m ≤ {need:.2f} m)"
+            elif near:
+                reason = "reversing: the sensor sees nothing behind"
+            else:
+                reason = "above the contest speed limit"
         v = max(-cap, min(cap, v))
 
         if all_nan:

@@ -19,12 +19,12 @@ class SafetyConfig(BaseModel):
         description="an all-NaN scan blocks forward motion at once; after this long a full stop, s",
     )
     near_margin_m: float = Field(
-        0.10,
+        0.04,
         ge=0,
         description="extra clearance for map/odometry error before the near-obstacle limit, m",
     )
     horizon_ticks: int = Field(
-        2, ge=1, description="ticks of travel at the current speed added to the clearance"
+        2, ge=1, description="ticks of travel at max speed looked ahead along the motion"
     )
     speed_margin_frac: float = Field(
         0.05, ge=0, lt=1, description="commanded limits sit this fraction under the rule's"

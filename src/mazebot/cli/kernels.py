@@ -21,12 +21,14 @@ COMPILE_NOTE = "compiling numba kernels (once after install or update, ~30 s of 
 
 
 def _representatives() -> list[Any]:
-    """One kernel per area a default run compiles: simulator, SLAM, frontier search."""
-    from mazebot.explore.frontier_search import _dijkstra
+    """One kernel per area a default run compiles: simulator, SLAM, planning, views, bound."""
+    from mazebot.eval.explorable import _first_view
+    from mazebot.explore.dijkstra import dijkstra
+    from mazebot.explore.nbv_plan import _view_gains
     from mazebot.sim.physics import advance
     from mazebot.slam.matcher import match_all
 
-    return [advance, match_all, _dijkstra]
+    return [advance, match_all, dijkstra, _view_gains, _first_view]
 
 
 def kernels_cold() -> bool:

@@ -107,6 +107,38 @@ class FrontierConfig(BaseModel):
     retries: int = Field(3, ge=0, description="times all failed frontiers are tried again")
 
 
+class NbvConfig(BaseModel):
+    """`nbv`: next-best-view exploration (information per second of travel)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    fast_mps: float = Field(0.25, gt=0, description="speed asked for where the rule allows, m/s")
+    slow_mps: float = Field(0.10, gt=0, description="speed asked for near obstacles, m/s")
+    turn_radps: float = Field(1.2, gt=0, description="turn-in-place rate, rad/s")
+    look_radps: float = Field(1.2, gt=0, description="rotation rate of a look around, rad/s")
+    lethal_m: float = Field(0.23, gt=0, description="centre-to-obstacle distance never planned, m")
+    fast_m: float = Field(
+        0.49, gt=0, description="centre clearance (known and unknown) for the top speed, m"
+    )
+    comfort_m: float = Field(0.50, gt=0, description="routes prefer this centre clearance, m")
+    comfort_penalty: float = Field(4.0, ge=0, description="extra cost fraction at lethal_m")
+    view_range_m: float = Field(4.0, gt=0, description="range counted for information gain, m")
+    view_step_m: float = Field(0.2, gt=0, description="lattice of candidate viewpoints, m")
+    rays: int = Field(72, ge=8, description="rays per candidate viewpoint")
+    min_gain_cells: int = Field(10, ge=1, description="a view must reveal this many cells")
+    look_s: float = Field(3.0, ge=0, description="time a look at the goal takes, s (scoring)")
+    blind_m: float = Field(0.40, ge=0, description="unknown this near the robot is passable, m")
+    replan_s: float = Field(0.5, gt=0, description="re-plan period, s")
+    switch_gain: float = Field(1.3, ge=1, description="a new goal must score this much better")
+    lookahead_m: float = Field(0.35, gt=0, description="pure-pursuit lookahead, m")
+    goal_tolerance_m: float = Field(0.15, gt=0, description="goal reached within, m")
+    progress_timeout_s: float = Field(10.0, gt=0, description="no progress → goal penalised, s")
+    penalty_radius_m: float = Field(0.3, gt=0, description="penalised area around a failed goal")
+    penalty_s: float = Field(40.0, gt=0, description="how long a failed goal scores a tenth, s")
+    backup_s: float = Field(1.0, gt=0, description="backing off after a bump, s")
+    fov_half_rad: float = Field(0.45, gt=0, description="half the view counted covered, rad")
+
+
 class StrategiesConfig(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
@@ -114,3 +146,4 @@ class StrategiesConfig(BaseModel):
     grid: GridConfig = GridConfig()
     wall: WallConfig = WallConfig()
     frontier: FrontierConfig = FrontierConfig()
+    nbv: NbvConfig = NbvConfig()

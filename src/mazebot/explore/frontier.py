@@ -1,4 +1,7 @@
-"""`frontier`: map-driven exploration — go to the best reachable frontier, look, repeat.
+"""`explore_lite` (also `frontier`): go to the best reachable frontier, look, repeat.
+
+The explore_lite-style reference policy (the default before `nbv`), kept unchanged so that the
+benchmarks show where next-best-view exploration stands against it.
 
 Beyond the report (which compared wall following against frontier search and chose a grid):
 this strategy plans on the map the mapper builds. It

@@ -20,14 +20,13 @@ on them. Given an `OccupancyGrid` (map frame) and a pose it:
 
 from __future__ import annotations
 
-import heapq
 import math
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 from scipy import ndimage
 
+from mazebot.explore.dijkstra import dijkstra
 from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from mazebot.msgs import Pose2D
 
@@ -82,38 +81,6 @@ class SearchResult:
         c = int((x_m - self.origin_x_m) // self.resolution_m) - self.col0
         h, w = self.lethal.shape
         return bool(self.lethal[r, c]) if (0 <= r < h and 0 <= c < w) else True
-
-
-@numba.njit(cache=True)
-def _dijkstra(
-    cost: np.ndarray, sr: int, sc: int
-) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
-    h, w = cost.shape
-    dist = np.full((h, w), np.inf)
-    parent = np.full(h * w, -1, dtype=np.int64)
-    dist[sr, sc] = 0.0
-    heap = [(0.0, sr * w + sc)]
-    drs = (-1, -1, -1, 0, 0, 1, 1, 1)
-    dcs = (-1, 0, 1, -1, 1, -1, 0, 1)
-    while heap:
-        d, i = heapq.heappop(heap)
-        r, c = i // w, i % w
-        if d > dist[r, c]:
-            continue
-        for k in range(8):
-            nr, nc = r + drs[k], c + dcs[k]
-            if nr < 0 or nr >= h or nc < 0 or nc >= w:
-                continue
-            cc = cost[nr, nc]
-            if not math.isfinite(cc):
-                continue
-            step = 1.4142135623730951 if (drs[k] != 0 and dcs[k] != 0) else 1.0
-            nd = d + step * 0.5 * (cost[r, c] + cc)
-            if nd < dist[nr, nc]:
-                dist[nr, nc] = nd
-                parent[nr * w + nc] = i
-                heapq.heappush(heap, (nd, nr * w + nc))
-    return dist, parent
 
 
 def _look_yaw(unknown: np.ndarray, xs: np.ndarray, ys: np.ndarray, br: int, bc: int,
@@ -178,7 +145,7 @@ def search(
         return SearchResult((), empty, np.full(data.size, -1), r0, c0, res, grid.origin_x_m,
                             grid.origin_y_m, lethal)  # fmt: skip
     cost[sr, sc] = 1.0  # the robot's own cell is where it is
-    dist, parent = _dijkstra(cost, sr, sc)
+    dist, parent = dijkstra(cost, sr, sc)
     near_unknown = ndimage.binary_dilation(unknown, _EIGHT, iterations=frontier_reach_cells)
     frontier = free & ~lethal & near_unknown & np.isfinite(dist)
     labels, n = ndimage.label(frontier, _EIGHT)

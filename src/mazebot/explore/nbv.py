@@ -1,0 +1,244 @@
+"""`nbv`: next-best-view exploration — go where the most unknown is in sight per second of travel.
+
+The default strategy. Each `replan_s` it asks `mazebot.explore.nbv_plan` for viewpoints scored by
+unknown cells in sight / (travel time + look time), where travel time comes from a costmap that
+knows where the contest allows the top speed (the robot's edge more than 0.25 m plus a margin
+from every known obstacle, remembered bump and unknown cell) and keeps routes in the middle of
+passages. It
+
+- starts with a full look around (the Kinect sees 60°);
+- follows the route with pure pursuit, asking for the top speed only where the route ahead and
+  the robot's own cell are fast, the near-obstacle speed elsewhere (the safety governor has the
+  last word); turns in place when the route lies more than `0.6 rad` off the heading;
+- on arrival sweeps only the arc of directions in which unknown cells are in sight, turning the
+  shorter way (fast in-place turns at `look_radps`);
+- keeps its goal unless another scores `switch_gain` times better;
+- after a bump remembers the contact point as an obstacle, backs off and penalises the goal; a
+  goal without progress for `progress_timeout_s` is penalised too. Penalised views score a tenth
+  for `penalty_s`: tried again later, from elsewhere, never dropped while the robot still fits;
+- says "done" when no reachable view would reveal `min_gain_cells` unknown cells, after one more
+  full look confirmed it.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, ClassVar
+
+import numpy as np
+
+from mazebot.explore.base import StrategyOutput
+from mazebot.explore.config import NbvConfig
+from mazebot.explore.nbv_plan import PlanParams, View, ViewPlan, plan_views
+from mazebot.mapping.grid import OccupancyGrid
+from mazebot.msgs import Observation, Twist, wrap_angle
+from mazebot.sections import LaserConfig
+
+_BUMP_ANGLES_RAD = (math.radians(60.0), 0.0, math.radians(-60.0))  # left, centre, right
+_CONTACT_M = 0.2  # contact point: this far from the centre, at the bumper's angle
+
+
+def sweep_angle(gains: np.ndarray, yaw_rad: float, fov_half_rad: float) -> float:
+    """The signed in-place rotation (rad) that brings every direction with a gain into view,
+    turning the shorter way; 0 when all are in view already. `gains[k]` is for world angle
+    k·2π/len(gains)."""
+    n = len(gains)
+    ks = np.flatnonzero(gains > 0)
+    if len(ks) == 0:
+        return 0.0
+    rel = np.array([wrap_angle(k * 2 * math.pi / n - yaw_rad) for k in ks])
+    out = np.abs(rel) > fov_half_rad
+    if not out.any():
+        return 0.0
+    ccw = float(np.max(np.mod(rel[out], 2 * math.pi))) - fov_half_rad
+    cw = float(np.max(np.mod(-rel[out], 2 * math.pi))) - fov_half_rad
+    return ccw if ccw <= cw else -cw
+
+
+class NbvExplorer:
+    name: ClassVar[str] = "nbv"
+
+    def __init__(self, config: NbvConfig, laser: LaserConfig, rng: np.random.Generator) -> None:
+        self.cfg = config
+        self.laser = laser
+        self.reset(rng)
+
+    def reset(self, rng: np.random.Generator) -> None:
+        c = self.cfg
+        self.params = PlanParams(
+            lethal_m=c.lethal_m, fast_m=c.fast_m, comfort_m=c.comfort_m,
+            comfort_penalty=c.comfort_penalty, fast_mps=c.fast_mps, slow_mps=c.slow_mps,
+            view_range_m=c.view_range_m, min_range_m=self.laser.range_min_m,
+            view_step_m=c.view_step_m, rays=c.rays, look_s=c.look_s, blind_m=c.blind_m,
+        )  # fmt: skip
+        self.rng = rng
+        self.mode = "look"
+        self.turn_left_rad = 2 * math.pi
+        self.turn_dir = 1.0
+        self.last_yaw: float | None = None
+        self.goal: View | None = None
+        self.path: list[tuple[float, float]] = []
+        self.plan: ViewPlan | None = None
+        self.next_plan_s = 0.0
+        self.penalised: list[tuple[float, float, float, float]] = []  # x, y, radius, until
+        self.bumps: list[tuple[float, float]] = []
+        self.backup_until_s = -1.0
+        self.best_dist_m = math.inf  # least remaining travel to the goal so far, s
+        self.progress_t_s = 0.0
+        self.confirmed = False  # a full look found nothing more to see
+
+    # -- the state machine ---------------------------------------------------------------
+    def step(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> StrategyOutput:
+        c = self.cfg
+        if any(obs.bumpers) and t_s >= self.backup_until_s:
+            self.backup_until_s = t_s + c.backup_s
+            self._remember_bump(obs)
+            self._fail_goal(t_s)
+        if t_s < self.backup_until_s:
+            return self._out(Twist(-c.slow_mps, 0.0), "bumper")
+        if self.mode == "look":
+            twist = self._turning(obs)
+            if twist is not None:
+                return self._out(twist, "scanning")
+            self.mode, self.next_plan_s = "plan", t_s
+        if t_s >= self.next_plan_s or self.mode == "plan":
+            self._replan(obs, grid, t_s)
+            if self.mode == "done":
+                return self._out(Twist(), "done")
+            if self.mode == "look":
+                return self._out(self._turning(obs) or Twist(), "scanning")
+        return self._out(self._follow(obs, t_s), "exploring")
+
+    def _turning(self, obs: Observation) -> Twist | None:
+        yaw = obs.pose.yaw_rad
+        if self.last_yaw is not None:
+            self.turn_left_rad -= abs(wrap_angle(yaw - self.last_yaw))
+        self.last_yaw = yaw
+        if self.turn_left_rad <= 0.02:
+            self.last_yaw = None
+            return None
+        rate = min(self.cfg.look_radps, max(0.4, 2.0 * self.turn_left_rad))
+        return Twist(0.0, self.turn_dir * rate)
+
+    def _start_turn(self, angle_rad: float) -> None:
+        self.mode, self.last_yaw = "look", None
+        self.turn_left_rad, self.turn_dir = abs(angle_rad), (1.0 if angle_rad >= 0 else -1.0)
+
+    def _remember_bump(self, obs: Observation) -> None:
+        p = obs.pose
+        for pressed, rel in zip(obs.bumpers, _BUMP_ANGLES_RAD, strict=True):
+            if pressed:  # a short arc over the bumper's span: the contact is somewhere on it
+                for da in (-0.35, 0.0, 0.35):
+                    a = p.yaw_rad + rel + da
+                    self.bumps.append(
+                        (p.x_m + _CONTACT_M * math.cos(a), p.y_m + _CONTACT_M * math.sin(a))
+                    )
+        self.bumps = self.bumps[-200:]
+
+    def _replan(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> None:
+        c = self.cfg
+        self.next_plan_s = t_s + c.replan_s
+        self.penalised = [q for q in self.penalised if q[3] > t_s]
+        pen = tuple((x, y, r) for x, y, r, _ in self.penalised)
+        plan = plan_views(grid, obs.pose, self.params, tuple(self.bumps), pen)
+        self.plan = plan
+        views = [v for v in plan.views if v.gain >= c.min_gain_cells]
+        if not views:
+            self.goal, self.path = None, []
+            if self.confirmed:
+                self.mode = "done"
+            else:
+                self.confirmed = True
+                self._start_turn(2 * math.pi)
+            return
+        self.confirmed = False
+        best = views[0]
+        if self.goal is not None and self.mode == "go":
+            near = [
+                v for v in views if math.hypot(v.x_m - self.goal.x_m, v.y_m - self.goal.y_m) < 0.15
+            ]
+            if near and best.score < c.switch_gain * near[0].score:
+                best = near[0]
+        p = obs.pose
+        if math.hypot(best.x_m - p.x_m, best.y_m - p.y_m) < c.goal_tolerance_m:
+            self._arrive(obs, plan, best, t_s)
+            return
+        new = (
+            self.goal is None
+            or math.hypot(best.x_m - self.goal.x_m, best.y_m - self.goal.y_m) > 0.15
+        )
+        self.goal, self.mode = best, "go"
+        self.path = plan.path_to(best.x_m, best.y_m)
+        if new:
+            self.best_dist_m, self.progress_t_s = math.inf, t_s
+
+    def _arrive(self, obs: Observation, plan: ViewPlan, view: View, t_s: float) -> None:
+        """At a viewpoint: sweep the directions with unknown in sight, then don't pick it again
+        soon (what it still shows cannot be seen from exactly here)."""
+        c = self.cfg
+        gains = plan.ray_gains(obs.pose, self.params)
+        angle = sweep_angle(gains, obs.pose.yaw_rad, c.fov_half_rad)
+        self.penalised.append((view.x_m, view.y_m, c.penalty_radius_m, t_s + c.penalty_s))
+        self.goal, self.path = None, []
+        if abs(angle) > 0.05:
+            self._start_turn(angle)
+        else:
+            self.mode = "plan"
+
+    def _follow(self, obs: Observation, t_s: float) -> Twist:
+        c, p = self.cfg, obs.pose
+        if self.goal is None or not self.path or self.plan is None:
+            self.mode = "plan"
+            return Twist()
+        d_goal = math.hypot(self.goal.x_m - p.x_m, self.goal.y_m - p.y_m)
+        # progress = the route's remaining travel time shrinking (a detour may lead away first)
+        left_s = self.goal.travel_s
+        if left_s < self.best_dist_m - 0.5:
+            self.best_dist_m, self.progress_t_s = left_s, t_s
+        elif t_s - self.progress_t_s > c.progress_timeout_s:
+            self._fail_goal(t_s)
+            return Twist()
+        if d_goal < c.goal_tolerance_m:
+            self.mode, self.next_plan_s = "plan", t_s
+            return Twist()
+        pts = np.asarray(self.path)
+        d = np.hypot(pts[:, 0] - p.x_m, pts[:, 1] - p.y_m)
+        k = int(np.argmin(d))
+        # follow the route closely where it squeezes between obstacles
+        tight = self.plan.obstacle_clearance_at(p.x_m, p.y_m) < c.comfort_m
+        ahead = np.flatnonzero(d[k:] >= (0.2 if tight else c.lookahead_m))
+        tx, ty = pts[k + ahead[0]] if len(ahead) else pts[-1]
+        err = wrap_angle(math.atan2(ty - p.y_m, tx - p.x_m) - p.yaw_rad)
+        if abs(err) > 0.6:
+            return Twist(0.0, math.copysign(c.turn_radps, err))
+        # top speed only where the robot and the next 0.5 m of route are in the fast zone
+        seg = pts[k : k + int(0.5 / self.plan.res_m) + 1]
+        fast = self.plan.clearance_at(p.x_m, p.y_m) >= c.fast_m - 0.03 and all(
+            self.plan.clearance_at(x, y) >= c.fast_m for x, y in seg
+        )
+        v = (c.fast_mps if fast and d_goal > 0.4 else c.slow_mps) * max(0.0, math.cos(err))
+        return Twist(v, float(np.clip(2.5 * err, -c.turn_radps, c.turn_radps)))
+
+    def _fail_goal(self, t_s: float) -> None:
+        c = self.cfg
+        if self.goal is not None:
+            self.penalised.append(
+                (self.goal.x_m, self.goal.y_m, c.penalty_radius_m, t_s + c.penalty_s)
+            )
+        self.goal, self.path, self.mode = None, [], "plan"
+        self.next_plan_s = t_s
+
+    def _out(self, twist: Twist, status: str) -> StrategyOutput:
+        plan = self.plan
+        telemetry: dict[str, Any] = {
+            "mode": self.mode,
+            "goal": None if self.goal is None else [round(self.goal.x_m, 3), round(self.goal.y_m, 3)],
+            "path": [[round(x, 3), round(y, 3)] for x, y in self.path[::3]],
+            "frontiers": [] if plan is None else [
+                [round(v.x_m, 3), round(v.y_m, 3), round(v.gain * plan.res_m, 2)]
+                for v in plan.views[:10]
+            ],
+            "penalised": len(self.penalised),
+            "bumps": len(self.bumps),
+        }  # fmt: skip
+        return StrategyOutput(twist, status, telemetry)  # type: ignore[arg-type]

@@ -1,0 +1,242 @@
+"""Next-best-view planning on an occupancy grid: a pure function of the map, the pose and the
+remembered bump points.
+
+`plan_views` crops the grid to the known region, then
+
+1. builds a clearance field (distance from every cell centre to the nearest occupied cell or
+   bump point) and a second one to the nearest unknown cell;
+2. turns it into a travel-time costmap: cells closer than `lethal_m` are impassable; a cell is
+   *fast* (the contest's top speed is allowed there: the robot's edge is more than the rule's
+   0.25 m plus a margin from everything, known or unknown) or *slow* (the near-obstacle speed);
+   cells under `comfort_m` cost extra, so routes keep to the middle of passages;
+3. runs Dijkstra from the robot's cell (seconds of travel; `mazebot.explore.dijkstra`);
+4. scores viewpoints — every reachable cell of a lattice of `view_step_m`, plus the reachable
+   frontier cells — by the unknown cells each would see (rays through free and unknown cells,
+   stopped by occupied ones and by unknown cells touching them, within `view_range_m`, none nearer than the sensor's minimum
+   range): information per second = gain / (travel + look time).
+
+The result answers paths, clearances and per-direction gains on demand. No I/O, no clock.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+from scipy import ndimage
+
+from mazebot.explore.dijkstra import dijkstra
+from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
+from mazebot.msgs import Pose2D
+
+_EIGHT = np.ones((3, 3), dtype=bool)
+S_FREE, S_OCC, S_UNK = 0, 1, 2
+
+
+@dataclass(frozen=True, slots=True)
+class PlanParams:
+    lethal_m: float  # centre-to-obstacle distance below which a cell is impassable
+    fast_m: float  # centre clearance (known and unknown) from which the top speed is allowed
+    comfort_m: float  # routes prefer at least this clearance
+    comfort_penalty: float  # extra cost fraction at the lethal edge
+    fast_mps: float
+    slow_mps: float
+    view_range_m: float
+    min_range_m: float
+    view_step_m: float
+    rays: int
+    look_s: float  # time a look at the goal is expected to take
+    blind_m: float  # unknown within this of the robot is passable (the sensor's blind ring)
+
+
+@dataclass(frozen=True, slots=True)
+class View:
+    x_m: float
+    y_m: float
+    gain: int  # unknown cells in sight
+    travel_s: float
+    score: float  # gain per second
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class ViewPlan:
+    views: tuple[View, ...]  # best first
+    travel_s: np.ndarray  # per cropped cell (inf: unreachable)
+    parent: np.ndarray
+    state: np.ndarray  # cropped S_FREE / S_OCC / S_UNK
+    clearance_m: np.ndarray  # cropped, to occupied cells and bumps
+    unknown_m: np.ndarray  # cropped, to unknown cells
+    row0: int
+    col0: int
+    res_m: float
+    origin_x_m: float
+    origin_y_m: float
+
+    def _rc(self, x_m: float, y_m: float) -> tuple[int, int] | None:
+        r = int((y_m - self.origin_y_m) // self.res_m) - self.row0
+        c = int((x_m - self.origin_x_m) // self.res_m) - self.col0
+        h, w = self.state.shape
+        return (r, c) if (0 <= r < h and 0 <= c < w) else None
+
+    def path_to(self, x_m: float, y_m: float) -> list[tuple[float, float]]:
+        """Cell centres from the robot to the point (empty if unreachable)."""
+        rc = self._rc(x_m, y_m)
+        if rc is None or not np.isfinite(self.travel_s[rc]):
+            return []
+        w = self.state.shape[1]
+        out, i = [], rc[0] * w + rc[1]
+        while i >= 0:
+            out.append(self.cell_xy(i // w, i % w))
+            i = int(self.parent[i])
+        return out[::-1]
+
+    def cell_xy(self, r: int, c: int) -> tuple[float, float]:
+        return (
+            self.origin_x_m + (self.col0 + c + 0.5) * self.res_m,
+            self.origin_y_m + (self.row0 + r + 0.5) * self.res_m,
+        )
+
+    def clearance_at(self, x_m: float, y_m: float) -> float:
+        """Centre distance to the nearest known obstacle or unknown cell (0 off the crop)."""
+        rc = self._rc(x_m, y_m)
+        return 0.0 if rc is None else float(min(self.clearance_m[rc], self.unknown_m[rc]))
+
+    def obstacle_clearance_at(self, x_m: float, y_m: float) -> float:
+        rc = self._rc(x_m, y_m)
+        return 0.0 if rc is None else float(self.clearance_m[rc])
+
+    def ray_gains(self, pose: Pose2D, p: PlanParams) -> np.ndarray:
+        """Unknown cells in sight along each of `p.rays` directions from a pose (world angles
+        k·2π/rays)."""
+        rc = self._rc(pose.x_m, pose.y_m)
+        if rc is None:
+            return np.zeros(p.rays)
+        return _ray_gains(self.state, rc[0], rc[1], p.rays, *_steps(p, self.res_m))
+
+
+def _steps(p: PlanParams, res_m: float) -> tuple[int, int, float]:
+    step = 0.5 * res_m
+    return int(p.view_range_m / step), int(p.min_range_m / step), step / res_m
+
+
+@numba.njit(cache=True)
+def _ray_gains(
+    state: np.ndarray, r0: int, c0: int, rays: int, n_steps: int, min_steps: int, step: float
+) -> np.ndarray:  # pragma: no cover
+    h, w = state.shape
+    out = np.zeros(rays)
+    seen = np.zeros((h, w), dtype=np.bool_)
+    for k in range(rays):
+        a = k * 2.0 * math.pi / rays
+        dx, dy = math.cos(a) * step, math.sin(a) * step
+        for s in range(1, n_steps):
+            r = int(r0 + 0.5 + dy * s)
+            c = int(c0 + 0.5 + dx * s)
+            if r < 0 or r >= h or c < 0 or c >= w:
+                break
+            v = state[r, c]
+            if v == 1:
+                break
+            if v == 2 and s >= min_steps and not seen[r, c]:
+                seen[r, c] = True
+                out[k] += 1.0
+    return out
+
+
+@numba.njit(cache=True)
+def _view_gains(
+    state: np.ndarray, cand: np.ndarray, rays: int, n_steps: int, min_steps: int, step: float
+) -> np.ndarray:  # pragma: no cover
+    out = np.zeros(cand.shape[0])
+    for i in range(cand.shape[0]):
+        out[i] = _ray_gains(state, cand[i, 0], cand[i, 1], rays, n_steps, min_steps, step).sum()
+    return out
+
+
+def _crop(grid: OccupancyGrid, rr: int, rc: int, margin: int) -> tuple[int, int, int, int]:
+    known = grid.data != UNKNOWN
+    rows = np.flatnonzero(known.any(axis=1))
+    cols = np.flatnonzero(known.any(axis=0))
+    if len(rows) == 0:
+        rows, cols = np.array([rr]), np.array([rc])
+    r0 = max(0, min(int(rows[0]), rr) - margin)
+    r1 = min(grid.height, max(int(rows[-1]), rr) + margin + 1)
+    c0 = max(0, min(int(cols[0]), rc) - margin)
+    c1 = min(grid.width, max(int(cols[-1]), rc) + margin + 1)
+    return r0, r1, c0, c1
+
+
+def plan_views(
+    grid: OccupancyGrid,
+    pose: Pose2D,
+    p: PlanParams,
+    bumps: tuple[tuple[float, float], ...] = (),
+    penalised: tuple[tuple[float, float, float], ...] = (),
+) -> ViewPlan:
+    """See the module docstring. `penalised`: (x, y, radius) areas whose views score a tenth
+    (goals that failed recently: tried again later, from elsewhere, never dropped for good)."""
+    res = grid.resolution_m
+    rr, rc = (int(v) for v in grid.world_to_cell(np.array(pose.x_m), np.array(pose.y_m)))
+    margin = int(math.ceil(p.fast_m / res)) + 2
+    r0, r1, c0, c1 = _crop(grid, rr, rc, margin)
+    data = grid.data[r0:r1, c0:c1]
+    occ = data == OCCUPIED
+    for bx, by in bumps:
+        br = int((by - grid.origin_y_m) // res) - r0
+        bc = int((bx - grid.origin_x_m) // res) - c0
+        if 0 <= br < occ.shape[0] and 0 <= bc < occ.shape[1]:
+            occ[br, bc] = True
+    unknown = data == UNKNOWN
+    big = np.full(data.shape, 1e3)
+    clearance = ndimage.distance_transform_edt(~occ) * res if occ.any() else big
+    unk_m = ndimage.distance_transform_edt(~unknown) * res if unknown.any() else big
+    ys = (np.arange(r0, r1) + 0.5) * res + grid.origin_y_m
+    xs = (np.arange(c0, c1) + 0.5) * res + grid.origin_x_m
+    d_robot = np.hypot(xs[None, :] - pose.x_m, ys[:, None] - pose.y_m)
+    passable = (clearance >= p.lethal_m) & ((data == FREE) | (unknown & (d_robot < p.blind_m)))
+    fast = (clearance >= p.fast_m) & (unk_m >= p.fast_m)
+    per_m = np.where(fast, 1.0 / p.fast_mps, 1.0 / p.slow_mps)
+    squeeze = np.clip((p.comfort_m - clearance) / max(p.comfort_m - p.lethal_m, 1e-6), 0.0, 1.0)
+    cost = np.where(passable, res * per_m * (1.0 + p.comfort_penalty * squeeze), np.inf)
+    sr, sc = rr - r0, rc - c0
+    h, w = data.shape
+    # rays for the gain stop at occupied cells and at unknown cells touching them: a one-cell
+    # hole in a wall's skin does not open the inside of a box or the space beyond the arena
+    skin = unknown & ndimage.binary_dilation(occ, _EIGHT)
+    state = np.where(occ | skin, S_OCC, np.where(unknown, S_UNK, S_FREE)).astype(np.int8)
+    if not (0 <= sr < h and 0 <= sc < w):
+        inf = np.full(data.shape, np.inf)
+        return ViewPlan((), inf, np.full(data.size, -1), state, clearance, unk_m, r0, c0, res,
+                        grid.origin_x_m, grid.origin_y_m)  # fmt: skip
+    # the robot stands where it is: its own disc is passable at the slow cost (a way out)
+    own = (d_robot < 0.1) & ~occ
+    cost = np.where(own & ~np.isfinite(cost), res / p.slow_mps, cost)
+    travel, parent = dijkstra(cost, sr, sc)
+    # candidate viewpoints: a lattice of reachable free cells plus the reachable frontier cells
+    k = max(1, int(round(p.view_step_m / res)))
+    lattice = np.zeros(data.shape, dtype=bool)
+    lattice[(r0 % k) :: k, (c0 % k) :: k] = True
+    near_unknown = ndimage.binary_dilation(unknown, _EIGHT)
+    frontier = (data == FREE) & near_unknown
+    reach = np.isfinite(travel) & (data == FREE)
+    cand = np.argwhere(reach & (lattice | frontier))
+    views: list[View] = []
+    if len(cand):
+        n_steps, min_steps, step = _steps(p, res)
+        gains = _view_gains(state, cand.astype(np.int64), p.rays, n_steps, min_steps, step)
+        t = travel[cand[:, 0], cand[:, 1]]
+        score = gains / (t + p.look_s)
+        cx = xs[cand[:, 1]]
+        cy = ys[cand[:, 0]]
+        for px, py, pr in penalised:
+            score = np.where(np.hypot(cx - px, cy - py) < pr, 0.1 * score, score)
+        order = np.argsort(-score)[:40]
+        views = [
+            View(float(cx[i]), float(cy[i]), int(gains[i]), float(t[i]), float(score[i]))
+            for i in order
+            if gains[i] > 0
+        ]
+    return ViewPlan(tuple(views), travel, parent, state, clearance, unk_m, r0, c0, res,
+                    grid.origin_x_m, grid.origin_y_m)  # fmt: skip
