@@ -123,16 +123,20 @@ def _first_view(
                 out[r0, c0] = t
             x0, y0 = (c0 + 0.5) * res, (r0 + 0.5) * res
             for k in range(rays):
+                pr, pc = r0, c0
                 for s in range(1, n_steps):
                     x = x0 + cs[k] * s * step
                     y = y0 + sn[k] * s * step
                     c, r = int(x / res), int(y / res)
                     if r < 0 or r >= h or c < 0 or c >= w:
                         break
+                    if r != pr and c != pc and opaque[pr, c] and opaque[r, pc]:
+                        break  # between two opaque cells that touch at a corner
                     if t < out[r, c]:
                         out[r, c] = t
                     if opaque[r, c]:
                         break
+                    pr, pc = r, c
     return out
 
 

@@ -108,7 +108,7 @@ class FrontierConfig(BaseModel):
 
 
 class NbvConfig(BaseModel):
-    """`nbv`: next-best-view exploration (information per second of travel)."""
+    """`nbv`: next-best-view exploration (information discounted by the time to get it)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
@@ -116,19 +116,24 @@ class NbvConfig(BaseModel):
     slow_mps: float = Field(0.10, gt=0, description="speed asked for near obstacles, m/s")
     turn_radps: float = Field(1.2, gt=0, description="turn-in-place rate, rad/s")
     look_radps: float = Field(1.2, gt=0, description="rotation rate of a look around, rad/s")
-    lethal_m: float = Field(0.23, gt=0, description="centre-to-obstacle distance never planned, m")
+    lethal_m: float = Field(0.20, gt=0, description="centre-to-obstacle distance never planned, m")
+    tight_m: float = Field(0.23, gt=0, description="below this a cell is a squeeze, m")
+    tight_cost: float = Field(4.0, ge=1, description="cost factor of a squeeze (only way in)")
     fast_m: float = Field(
         0.49, gt=0, description="centre clearance (known and unknown) for the top speed, m"
     )
-    comfort_m: float = Field(0.50, gt=0, description="routes prefer this centre clearance, m")
-    comfort_penalty: float = Field(4.0, ge=0, description="extra cost fraction at lethal_m")
+    comfort_m: float = Field(0.42, gt=0, description="routes prefer this centre clearance, m")
+    comfort_penalty: float = Field(1.5, ge=0, description="extra cost fraction at lethal_m")
     view_range_m: float = Field(4.0, gt=0, description="range counted for information gain, m")
     view_step_m: float = Field(0.2, gt=0, description="lattice of candidate viewpoints, m")
     rays: int = Field(72, ge=8, description="rays per candidate viewpoint")
     min_gain_cells: int = Field(10, ge=1, description="a view must reveal this many cells")
     look_s: float = Field(3.0, ge=0, description="time a look at the goal takes, s (scoring)")
+    decay_per_s: float = Field(
+        0.04, ge=0, description="utility = gain · exp(−decay · time to get there and look), 1/s"
+    )
     blind_m: float = Field(0.40, ge=0, description="unknown this near the robot is passable, m")
-    replan_s: float = Field(0.5, gt=0, description="re-plan period, s")
+    replan_s: float = Field(1.0, gt=0, description="re-plan period, s")
     switch_gain: float = Field(1.3, ge=1, description="a new goal must score this much better")
     lookahead_m: float = Field(0.35, gt=0, description="pure-pursuit lookahead, m")
     goal_tolerance_m: float = Field(0.15, gt=0, description="goal reached within, m")

@@ -1,7 +1,7 @@
 """`nbv`: next-best-view exploration — go where the most unknown is in sight per second of travel.
 
 The default strategy. Each `replan_s` it asks `mazebot.explore.nbv_plan` for viewpoints scored by
-unknown cells in sight / (travel time + look time), where travel time comes from a costmap that
+the unknown cells in sight, discounted by the travel and look time to get them, where travel time comes from a costmap that
 knows where the contest allows the top speed (the robot's edge more than 0.25 m plus a margin
 from every known obstacle, remembered bump and unknown cell) and keeps routes in the middle of
 passages. It
@@ -66,10 +66,11 @@ class NbvExplorer:
     def reset(self, rng: np.random.Generator) -> None:
         c = self.cfg
         self.params = PlanParams(
-            lethal_m=c.lethal_m, fast_m=c.fast_m, comfort_m=c.comfort_m,
+            lethal_m=c.lethal_m, tight_m=c.tight_m, tight_cost=c.tight_cost, fast_m=c.fast_m, comfort_m=c.comfort_m,
             comfort_penalty=c.comfort_penalty, fast_mps=c.fast_mps, slow_mps=c.slow_mps,
             view_range_m=c.view_range_m, min_range_m=self.laser.range_min_m,
             view_step_m=c.view_step_m, rays=c.rays, look_s=c.look_s, blind_m=c.blind_m,
+            decay_per_s=c.decay_per_s,
         )  # fmt: skip
         self.rng = rng
         self.mode = "look"

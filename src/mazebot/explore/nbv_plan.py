@@ -5,15 +5,21 @@ remembered bump points.
 
 1. builds a clearance field (distance from every cell centre to the nearest occupied cell or
    bump point) and a second one to the nearest unknown cell;
-2. turns it into a travel-time costmap: cells closer than `lethal_m` are impassable; a cell is
+2. turns it into a travel-time costmap: cells closer than `lethal_m` are impassable, cells
+   closer than `tight_m` are squeezes (passable at `tight_cost` times the cost: a narrow gap
+   is taken when it is the only way in); a cell is
    *fast* (the contest's top speed is allowed there: the robot's edge is more than the rule's
    0.25 m plus a margin from everything, known or unknown) or *slow* (the near-obstacle speed);
    cells under `comfort_m` cost extra, so routes keep to the middle of passages;
 3. runs Dijkstra from the robot's cell (seconds of travel; `mazebot.explore.dijkstra`);
 4. scores viewpoints — every reachable cell of a lattice of `view_step_m`, plus the reachable
    frontier cells — by the unknown cells each would see (rays through free and unknown cells,
-   stopped by occupied ones and by unknown cells touching them, within `view_range_m`, none nearer than the sensor's minimum
-   range): information per second = gain / (travel + look time).
+   stopped by occupied ones, by unknown cells touching them and between two blocking cells
+   that touch only at a corner, within `view_range_m`, none nearer than the sensor's minimum
+   range; unknown cells within 0.10 m of an obstacle, which coverage does not count either,
+   let rays through but add nothing), discounted by the time to get there and look: utility = gain · exp(−decay · time)
+   (as receding-horizon next-best-view planners weigh it), so nearby views are taken first and
+   the robot does not leave small pockets behind to come back for.
 
 The result answers paths, clearances and per-direction gains on demand. No I/O, no clock.
 """
@@ -32,12 +38,15 @@ from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from mazebot.msgs import Pose2D
 
 _EIGHT = np.ones((3, 3), dtype=bool)
-S_FREE, S_OCC, S_UNK = 0, 1, 2
+S_FREE, S_OCC, S_UNK, S_UNK_NEAR = 0, 1, 2, 3
+MARGIN_M = 0.10  # unknown nearer than this to an obstacle does not count as gain
 
 
 @dataclass(frozen=True, slots=True)
 class PlanParams:
     lethal_m: float  # centre-to-obstacle distance below which a cell is impassable
+    tight_m: float  # below this a cell is a squeeze: passable, but only when there is no other way
+    tight_cost: float  # cost factor of a squeeze cell
     fast_m: float  # centre clearance (known and unknown) from which the top speed is allowed
     comfort_m: float  # routes prefer at least this clearance
     comfort_penalty: float  # extra cost fraction at the lethal edge
@@ -48,6 +57,7 @@ class PlanParams:
     view_step_m: float
     rays: int
     look_s: float  # time a look at the goal is expected to take
+    decay_per_s: float  # utility = gain · exp(−decay · (travel + look)): near views first
     blind_m: float  # unknown within this of the robot is passable (the sensor's blind ring)
 
 
@@ -57,7 +67,7 @@ class View:
     y_m: float
     gain: int  # unknown cells in sight
     travel_s: float
-    score: float  # gain per second
+    score: float  # gain discounted by the time to get there and look
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -65,7 +75,7 @@ class ViewPlan:
     views: tuple[View, ...]  # best first
     travel_s: np.ndarray  # per cropped cell (inf: unreachable)
     parent: np.ndarray
-    state: np.ndarray  # cropped S_FREE / S_OCC / S_UNK
+    state: np.ndarray  # cropped S_FREE / S_OCC / S_UNK / S_UNK_NEAR
     clearance_m: np.ndarray  # cropped, to occupied cells and bumps
     unknown_m: np.ndarray  # cropped, to unknown cells
     row0: int
@@ -131,6 +141,7 @@ def _ray_gains(
     for k in range(rays):
         a = k * 2.0 * math.pi / rays
         dx, dy = math.cos(a) * step, math.sin(a) * step
+        pr, pc = r0, c0
         for s in range(1, n_steps):
             r = int(r0 + 0.5 + dy * s)
             c = int(c0 + 0.5 + dx * s)
@@ -139,6 +150,10 @@ def _ray_gains(
             v = state[r, c]
             if v == 1:
                 break
+            # a diagonal step between two blocking cells: a thin wall drawn corner to corner
+            if r != pr and c != pc and state[pr, c] == 1 and state[r, pc] == 1:
+                break
+            pr, pc = r, c
             if v == 2 and s >= min_steps and not seen[r, c]:
                 seen[r, c] = True
                 out[k] += 1.0
@@ -199,13 +214,19 @@ def plan_views(
     fast = (clearance >= p.fast_m) & (unk_m >= p.fast_m)
     per_m = np.where(fast, 1.0 / p.fast_mps, 1.0 / p.slow_mps)
     squeeze = np.clip((p.comfort_m - clearance) / max(p.comfort_m - p.lethal_m, 1e-6), 0.0, 1.0)
-    cost = np.where(passable, res * per_m * (1.0 + p.comfort_penalty * squeeze), np.inf)
+    factor = (1.0 + p.comfort_penalty * squeeze) * np.where(
+        clearance < p.tight_m, p.tight_cost, 1.0
+    )
+    cost = np.where(passable, res * per_m * factor, np.inf)
     sr, sc = rr - r0, rc - c0
     h, w = data.shape
     # rays for the gain stop at occupied cells and at unknown cells touching them: a one-cell
     # hole in a wall's skin does not open the inside of a box or the space beyond the arena
     skin = unknown & ndimage.binary_dilation(occ, _EIGHT)
     state = np.where(occ | skin, S_OCC, np.where(unknown, S_UNK, S_FREE)).astype(np.int8)
+    # unknown cells this near a wall are not worth a trip (coverage does not count them
+    # either): rays pass them, the gain does not count them
+    state[(state == S_UNK) & (clearance < MARGIN_M)] = S_UNK_NEAR
     if not (0 <= sr < h and 0 <= sc < w):
         inf = np.full(data.shape, np.inf)
         return ViewPlan((), inf, np.full(data.size, -1), state, clearance, unk_m, r0, c0, res,
@@ -227,7 +248,7 @@ def plan_views(
         n_steps, min_steps, step = _steps(p, res)
         gains = _view_gains(state, cand.astype(np.int64), p.rays, n_steps, min_steps, step)
         t = travel[cand[:, 0], cand[:, 1]]
-        score = gains / (t + p.look_s)
+        score = gains * np.exp(-p.decay_per_s * (t + p.look_s))
         cx = xs[cand[:, 1]]
         cy = ys[cand[:, 0]]
         for px, py, pr in penalised:

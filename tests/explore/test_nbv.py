@@ -1,0 +1,101 @@
+"""Next-best-view planning (pure) and the `nbv` strategy's behaviour."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from mazebot.config import MazebotConfig
+from mazebot.explore.nbv import sweep_angle
+from mazebot.explore.nbv_plan import PlanParams, plan_views
+from mazebot.mapping.grid import OccupancyGrid
+from mazebot.msgs import Observation, Odometry, Pose2D
+from mazebot.plugins import make_strategy
+from mazebot.runner import RunSpec, run_episode
+from mazebot.world.model import Box, World
+
+P = PlanParams(lethal_m=0.20, tight_m=0.23, tight_cost=4.0, fast_m=0.49, comfort_m=0.5, comfort_penalty=4.0, fast_mps=0.25,
+               slow_mps=0.1, view_range_m=4.0, min_range_m=0.45, view_step_m=0.2, rays=72,
+               look_s=3.0, decay_per_s=0.05, blind_m=0.4)  # fmt: skip
+
+
+def room(width_cells: int, open_right: bool = True) -> OccupancyGrid:
+    """A known free corridor `width_cells` wide from x = −0.5 to 1.5 m, unknown beyond its
+    right end when `open_right`, walls along both sides."""
+    d = np.full((100, 100), -1, np.int8)
+    lo, hi = 50 - width_cells // 2, 50 + width_cells - width_cells // 2
+    d[lo:hi, 40:80] = 0
+    d[lo - 1, 38:82] = 100
+    d[hi, 38:82] = 100
+    d[lo - 1 : hi + 1, 39] = 100
+    if not open_right:
+        d[lo - 1 : hi + 1, 80] = 100
+    return OccupancyGrid(0.05, -2.5, -2.5, d)
+
+
+def test_best_view_looks_into_the_unknown_end() -> None:
+    plan = plan_views(room(20), Pose2D(0.0, 0.0, 0.0), P)
+    assert plan.views and plan.views[0].x_m > 1.0
+    path = plan.path_to(plan.views[0].x_m, plan.views[0].y_m)
+    assert path and all(plan.obstacle_clearance_at(x, y) >= P.lethal_m for x, y in path)
+
+
+def test_a_closed_known_room_offers_no_view() -> None:
+    plan = plan_views(room(20, open_right=False), Pose2D(0.0, 0.0, 0.0), P)
+    assert all(v.gain < 10 for v in plan.views)
+
+
+def test_wide_passages_are_fast_narrow_ones_slow() -> None:
+    wide = plan_views(room(24, open_right=False), Pose2D(0.0, 0.0, 0.0), P)
+    narrow = plan_views(room(12, open_right=False), Pose2D(0.0, 0.0, 0.0), P)
+    # 0.9 m along the middle: at 0.25 m/s where the edge clears everything by > 0.25 m + margin
+    t_wide = wide.travel_s[wide._rc(0.9, 0.0)]
+    t_narrow = narrow.travel_s[narrow._rc(0.9, 0.0)]
+    assert t_wide < 0.9 / 0.25 * 1.2
+    assert t_narrow > 0.9 / 0.1 * 0.95
+
+
+def test_a_gap_narrower_than_the_robot_is_not_planned_through() -> None:
+    g = room(20, open_right=False)
+    d = g.data.copy()
+    d[40:60, 60] = 100  # a wall across the corridor at x = 0.525 m with a 0.3 m opening
+    d[47:53, 60] = 0
+    plan = plan_views(OccupancyGrid(g.resolution_m, g.origin_x_m, g.origin_y_m, d),
+                      Pose2D(0.0, 0.0, 0.0), P)  # fmt: skip
+    assert not math.isfinite(plan.travel_s[plan._rc(1.0, 0.0)])
+
+
+def test_sweep_turns_the_shorter_way_and_only_as_far_as_needed() -> None:
+    gains = np.zeros(72)
+    assert sweep_angle(gains, 0.0, 0.45) == 0.0
+    gains[18] = 5  # unknown at +90°
+    assert sweep_angle(gains, 0.0, 0.45) == pytest.approx(math.pi / 2 - 0.45, abs=1e-6)
+    gains[:] = 0
+    gains[54] = 5  # at −90°: turn right
+    assert sweep_angle(gains, 0.0, 0.45) == pytest.approx(-(math.pi / 2 - 0.45), abs=1e-6)
+    gains[2] = 5  # +10° is in view already; −90° still needs the right turn
+    assert sweep_angle(gains, 0.0, 0.45) < 0
+
+
+def _obs(t: float, bumpers: tuple[bool, bool, bool] = (False, False, False)) -> Observation:
+    return Observation(t, Odometry(t, Pose2D()), None, False, bumpers, Pose2D())
+
+
+def test_strategy_starts_with_a_look_and_backs_off_after_a_bump() -> None:
+    s = make_strategy("nbv", MazebotConfig(), np.random.default_rng(0))
+    out = s.step(_obs(0.0), room(20), 0.0)
+    assert out.status == "scanning" and out.twist.angular_z > 0 and out.twist.linear_x == 0
+    out = s.step(_obs(5.0, (False, True, False)), room(20), 5.0)
+    assert out.status == "bumper" and out.twist.linear_x < 0
+    assert out.telemetry["bumps"] == 3  # an arc over the centre bumper
+
+
+def test_explores_a_small_maze_completely_and_says_done() -> None:
+    world = World(3.0, 3.0, (Box(1.5, 1.5, 1.2, 0.3, 0.0),), Pose2D(0.5, 0.5, 0.0), "small")
+    r = run_episode(RunSpec(world, strategy="nbv", mapper="truth", seed=1, time_s=300))
+    assert r.end_reason == "done"
+    assert r.measures["coverage"] >= 0.99
+    assert r.measures["collisions"] == 0
+    assert r.measures["violations"] == 0
