@@ -11,8 +11,10 @@ surface, as `mazebot.eval.truth.GroundTruth` holds it) this module finds
   cells are reachable too), divided by 1.0274, the largest ratio of a 16-neighbour path to the
   straight line, so that it never exceeds the true shortest path of the disc's centre;
 - **first view**: for every cell, the smallest travel distance of a reachable pose from which the
-  cell's centre is in line of sight within `range_m` (720 rays per pose through cells whose
-  centre is more than 0.75 cell from every obstacle, so thin walls stay opaque; a 360° sensor, free rotation, no minimum range);
+  cell's centre is in line of sight within `range_m`: 720 rays from one pose per 0.1 m block of
+  reachable cells (the block's least-travel cell, credited with that travel), through cells
+  whose centre is more than 0.75 cell from every obstacle, so thin walls stay opaque; a 360°
+  sensor, free rotation, no minimum range;
 - **explorable cells**: free cells at least `margin_m` from every surface (a map cell that holds
   a wall is rightly occupied, so cells that close cannot count against a map) that are seen from
   some reachable pose. Coverage (`mazebot.eval.measures`) counts exactly these cells.
@@ -36,6 +38,7 @@ PASSAGE_M = 0.42  # narrowest passage the robot (0.356 m wide) must go through
 MARGIN_M = 0.10  # the measures' 0.10 m tolerance: cells this near a surface are not counted
 RANGE_M = 10.0  # the Kinect's range_max
 RAYS = 720
+POSE_STRIDE = 2  # rays are cast from one pose per 2 × 2 cells (0.1 m)
 _KNIGHT_RATIO = 1.0274  # max (16-neighbour path length) / (straight line)
 _FOUR = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], dtype=bool)
 
@@ -105,18 +108,24 @@ def _dijkstra16(mask: np.ndarray, starts: np.ndarray, res: float) -> np.ndarray:
 
 @numba.njit(cache=True)
 def _first_view(
-    opaque: np.ndarray, travel: np.ndarray, res: float, range_m: float, rays: int
+    opaque: np.ndarray, travel: np.ndarray, res: float, range_m: float, rays: int, stride: int
 ) -> np.ndarray:  # pragma: no cover
-    """For every cell, the least travel of a reachable pose whose rays reach the cell."""
+    """For every cell, the least travel of a reachable pose whose rays reach the cell (one pose
+    per `stride` × `stride` block of cells, credited with the block's least travel)."""
     h, w = opaque.shape
     out = np.full((h, w), np.inf)
     step = 0.5 * res
     n_steps = int(range_m / step) + 1
     cs = np.cos(np.arange(rays) * (2.0 * math.pi / rays))
     sn = np.sin(np.arange(rays) * (2.0 * math.pi / rays))
-    for r0 in range(h):
-        for c0 in range(w):
-            t = travel[r0, c0]
+    for br in range(0, h, stride):
+        for bc in range(0, w, stride):
+            # one pose per stride × stride block: its reachable cell of least travel
+            t, r0, c0 = math.inf, -1, -1
+            for r in range(br, min(br + stride, h)):
+                for c in range(bc, min(bc + stride, w)):
+                    if travel[r, c] < t:
+                        t, r0, c0 = travel[r, c], r, c
             if not math.isfinite(t):
                 continue
             if t < out[r0, c0]:
@@ -178,7 +187,7 @@ def explorable_cells(
         starts = np.array([[sr, sc]])
     travel = _dijkstra16(reachable, starts.astype(np.int64), res_m) / _KNIGHT_RATIO
     opaque = sd_m < 0.75 * res_m  # walls thinner than a cell still stop the rays
-    first = _first_view(opaque, travel, res_m, range_m, RAYS)
+    first = _first_view(opaque, travel, res_m, range_m, RAYS, POSE_STRIDE)
     counted = (sd_m >= margin_m) & np.isfinite(first)
     return Explorable(reachable, travel, first, counted)
 

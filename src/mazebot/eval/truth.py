@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-from mazebot.eval.explorable import explorable_cells
+from mazebot.eval.explorable import Explorable, explorable_cells
 from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from mazebot.msgs import Pose2D
 from mazebot.world.model import World, distance_to_obstacles
@@ -49,14 +49,38 @@ class GroundTruth:
         ys = self.origin + (np.arange(ny) + 0.5) * resolution_m
         self.cx, self.cy = np.meshgrid(xs, ys)
         self.sd = distance_to_obstacles(world, self.cx, self.cy)
-        free = self.sd > 0.0
-        self.analysis = explorable_cells(self.sd, resolution_m, self.origin, (start.x_m, start.y_m))
-        self.explorable = self.analysis.counted
-        # every free cell seen from a reachable pose, up to the surfaces: whose walls count
-        self.seen_free = free & np.isfinite(self.analysis.first_view_m)
-        grown = ndimage.binary_dilation(self.seen_free)  # 4-connected cross
-        self.surface = grown & ~free
+        self._analysis: Explorable | None = None  # computed on first use (≈ 0.1–1 s)
         self._link: MapLink | None = None
+
+    def _analyse(self) -> Explorable:
+        if self._analysis is None:
+            s = self.start
+            self._analysis = explorable_cells(self.sd, self.res, self.origin, (s.x_m, s.y_m))
+            free = self.sd > 0.0
+            # every free cell seen from a reachable pose, up to the surfaces: whose walls count
+            self._seen_free = free & np.isfinite(self._analysis.first_view_m)
+            grown = ndimage.binary_dilation(self._seen_free)  # 4-connected cross
+            self._surface = grown & ~free
+        return self._analysis
+
+    @property
+    def analysis(self) -> Explorable:
+        """Reachable poses, travel and first-view distances (`mazebot.eval.explorable`)."""
+        return self._analyse()
+
+    @property
+    def explorable(self) -> np.ndarray:
+        return self._analyse().counted
+
+    @property
+    def seen_free(self) -> np.ndarray:
+        self._analyse()
+        return self._seen_free
+
+    @property
+    def surface(self) -> np.ndarray:
+        self._analyse()
+        return self._surface
 
     @property
     def n_explorable(self) -> int:

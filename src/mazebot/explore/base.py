@@ -39,4 +39,16 @@ class Strategy(Protocol):
     def step(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> StrategyOutput: ...
 
 
-__all__ = ["Observation", "Status", "Strategy", "StrategyOutput"]
+def route_telemetry(
+    mode: str, goal_xy: tuple[float, float] | None, path: list[tuple[float, float]]
+) -> dict[str, Any]:
+    """The dashboard's view of a planning strategy's route: its mode, goal and path (every
+    third point), rounded to millimetres."""
+    return {
+        "mode": mode,
+        "goal": None if goal_xy is None else [round(goal_xy[0], 3), round(goal_xy[1], 3)],
+        "path": [[round(x, 3), round(y, 3)] for x, y in path[::3]],
+    }
+
+
+__all__ = ["Observation", "Status", "Strategy", "StrategyOutput", "route_telemetry"]

@@ -29,7 +29,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from mazebot.explore.base import Observation, StrategyOutput
+from mazebot.explore.base import Observation, StrategyOutput, route_telemetry
 from mazebot.explore.config import FrontierConfig
 from mazebot.explore.frontier_search import Frontier, SearchResult, search
 from mazebot.explore.pursuit import pursue
@@ -222,10 +222,9 @@ class FrontierExplorer:
 
     def _out(self, twist: Twist, status: str) -> StrategyOutput:
         res = self.result
+        goal = None if self.goal is None else (self.goal.x_m, self.goal.y_m)
         telemetry: dict[str, Any] = {
-            "mode": self.mode,
-            "goal": None if self.goal is None else [round(self.goal.x_m, 3), round(self.goal.y_m, 3)],
-            "path": [[round(x, 3), round(y, 3)] for x, y in self.path[::3]],
+            **route_telemetry(self.mode, goal, self.path),
             "frontiers": [] if res is None else [
                 [round(f.centroid_x_m, 3), round(f.centroid_y_m, 3), round(f.size_m, 2)]
                 for f in res.frontiers

@@ -27,7 +27,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from mazebot.explore.base import StrategyOutput
+from mazebot.explore.base import StrategyOutput, route_telemetry
 from mazebot.explore.config import NbvConfig
 from mazebot.explore.nbv_plan import PlanParams, View, ViewPlan, plan_views
 from mazebot.mapping.grid import OccupancyGrid
@@ -231,10 +231,9 @@ class NbvExplorer:
 
     def _out(self, twist: Twist, status: str) -> StrategyOutput:
         plan = self.plan
+        goal = None if self.goal is None else (self.goal.x_m, self.goal.y_m)
         telemetry: dict[str, Any] = {
-            "mode": self.mode,
-            "goal": None if self.goal is None else [round(self.goal.x_m, 3), round(self.goal.y_m, 3)],
-            "path": [[round(x, 3), round(y, 3)] for x, y in self.path[::3]],
+            **route_telemetry(self.mode, goal, self.path),
             "frontiers": [] if plan is None else [
                 [round(v.x_m, 3), round(v.y_m, 3), round(v.gain * plan.res_m, 2)]
                 for v in plan.views[:10]
