@@ -34,6 +34,8 @@ def test_a_row_holds_the_runs_measures_and_no_per_tick_data(tmp_path: Path) -> N
     assert row["robot_time_s"] == 12.0 and row["seed"] == 2 and row["world"] == "random-2"
     assert len(row["coverage_series"]) == 3  # t = 0, 5, 10 s
     assert row["coverage_series"][-1] <= row["coverage"] + 1e-4
+    assert row["bound_t95_s"] > 0 and row["done_below_099"] is False
+    assert row["t95_over_bound"] is None  # t95 not reached in 12 s
     assert 0.0 < row["mean_speed_mps"] <= 0.25 and 0.0 <= row["fast_share"] <= 1.0
     assert 0.0 < row["step_mean_ms"] <= row["step_max_ms"] and row["cpu_s"] > 0
     assert _strip(run_job(job)) == _strip(row)  # identical job, identical row

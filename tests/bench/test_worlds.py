@@ -65,3 +65,14 @@ def test_bad_sources_are_one_line_errors(tmp_path: Path) -> None:
     (tmp_path / "bad.yaml").write_text("version: 1\narena: {width: -1, height: 2}\n")
     with pytest.raises(WorldError, match=r"bad\.yaml"):
         expand_source("bad.yaml", tmp_path, "w")
+
+
+def test_maze_kinds_are_generators(tmp_path: Path) -> None:
+    from mazebot.world.random_kinds import kind_world
+
+    refs = expand_source("random-spiral:2,5", tmp_path, "w")
+    assert [(r.name, r.world_class) for r in refs] == [
+        ("random-spiral-2", "random-spiral"), ("random-spiral-5", "random-spiral"),
+    ]  # fmt: skip
+    w = refs[0].resolve(2, ROBOT_RADIUS_M)
+    assert world_to_text(w) == world_to_text(kind_world("spiral", 2))

@@ -2,8 +2,9 @@
 
 `run_job` never raises for a run that fails: the row says `status: failed` with a one-line
 reason, and the sweep goes on. Rows hold no per-tick data: the final measures of `run.json`,
-the end reason, robot and wall time, motion statistics, the strategy's step time, and coverage
-every `SERIES_DT_S` of robot time (for the coverage bands). Everything in a row except `TIMING_FIELDS` is a function of the job alone:
+the end reason, robot and wall time, the lower bound on t95 (`mazebot bound`) and t95 over it,
+motion statistics, the strategy's step time, and coverage every `SERIES_DT_S` of robot time
+(for the coverage bands). Everything in a row except `TIMING_FIELDS` is a function of the job alone:
 identical jobs give identical rows on any backend. `--keep` adds the run's outputs on disk.
 """
 
@@ -22,7 +23,8 @@ from mazebot.bench.results import TIMING_FIELDS as TIMING_FIELDS
 from mazebot.runner import TRAJECTORY_COLUMNS
 
 if TYPE_CHECKING:
-    from mazebot.runner import Episode
+    from mazebot.eval.truth import GroundTruth
+    from mazebot.runner import Episode, RunResult
 
 SERIES_DT_S = 5.0
 KEEP_CHOICES = ("none", "telemetry", "maps", "all")
@@ -64,6 +66,22 @@ def _coverage_series(series: list[dict[str, float]]) -> list[float]:
     return out
 
 
+def bound_stats(result: RunResult, truth: GroundTruth | None) -> dict[str, Any]:
+    """The physical lower bound on t95 at the contest's top speed (`mazebot bound`), t95 over
+    it, and whether the strategy said "done" before 0.99 coverage."""
+    from mazebot.eval.explorable import lower_bound
+
+    m = result.measures
+    bound = lower_bound(truth.analysis, result.spec.config.contest.max_speed_mps) if truth else None
+    b = bound.t95_s if bound is not None else None
+    t95 = m.get("t95_s")
+    return {
+        "bound_t95_s": round(b, 3) if b is not None else None,
+        "t95_over_bound": round(t95 / b, 5) if t95 is not None and b else None,
+        "done_below_099": result.end_reason == "done" and m["coverage"] < 0.99,
+    }
+
+
 def motion_stats(trajectory: np.ndarray) -> dict[str, float]:
     """Mean true speed, share of ticks above 0.11 m/s, share turning in place (v < 0.02 m/s,
     |w| > 0.2 rad/s), over the run's ticks."""
@@ -78,16 +96,18 @@ def motion_stats(trajectory: np.ndarray) -> dict[str, float]:
     }
 
 
-class _StepTimer:
-    """Wall time of the strategy's `step` (a timing field: it varies with the machine)."""
+class _Watch:
+    """The episode's ground truth (for the bound) and the wall time of the strategy's `step`
+    (a timing field: it varies with the machine)."""
 
     def __init__(self) -> None:
         self.times_s: list[float] = []
-        self._wrapped = False
+        self.truth: GroundTruth | None = None
 
     def __call__(self, ep: Episode) -> None:
-        if self._wrapped:
+        if self.truth is not None:
             return
+        self.truth = ep.truth
         inner = ep.strategy.step
 
         def step(*args: Any, **kwargs: Any) -> Any:
@@ -97,7 +117,6 @@ class _StepTimer:
             return out
 
         ep.strategy.step = step  # type: ignore[method-assign]
-        self._wrapped = True
 
     def stats(self) -> dict[str, float]:
         t = self.times_s[1:]  # the first step includes one-off set-up
@@ -125,7 +144,7 @@ def run_job(job: Job, keep: str = "none", keep_dir: str | None = None) -> dict[s
             out.mkdir(parents=True, exist_ok=True)
             meta = {"seed": job.seed, "world": world.name, "mapper": job.mapper, "key": job.key}
             sinks.append(TelemetryRecorder(out, meta=meta))
-        timer = _StepTimer()
+        timer = _Watch()
         result = run_episode(spec, sinks=sinks, on_tick=timer)
         for sink in sinks:
             sink.close()
@@ -145,6 +164,7 @@ def run_job(job: Job, keep: str = "none", keep_dir: str | None = None) -> dict[s
         "robot_time_s": round(result.robot_time_s, 3),
         **result.measures,
         **motion_stats(result.trajectory),
+        **bound_stats(result, timer.truth),
         "coverage_series": _coverage_series(result.series),
         "series_dt_s": SERIES_DT_S,
         **timer.stats(),

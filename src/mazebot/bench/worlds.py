@@ -7,8 +7,8 @@ file's identity in a run key includes a digest of its content, so an edited file
 `WorldRef.resolve(seed)` gives exactly the world `mazebot run --seed N` (generators) or
 `mazebot run --world FILE --seed N` (files) would run.
 
-Generators are an explicit table (`GENERATORS`): `random` is the contest maze; further maze
-kinds slot in as `random-<kind>` entries.
+Generators are an explicit table (`GENERATORS`): `random` is the contest maze, `random-spiral`,
+`random-dense` and `random-corridors` the classes of `mazebot world random --kind`.
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ from pathlib import Path
 
 from mazebot.errors import ConfigError, did_you_mean
 from mazebot.world.model import ROBOT_RADIUS_M, World
+from mazebot.world.random_kinds import KINDS
 
 WORLD_SUFFIXES = (".yaml", ".yml", ".world")
 _GEN_RE = re.compile(r"^(?P<gen>[a-z][a-z0-9_-]*):(?P<seeds>[0-9][0-9,\- ]*)$")
@@ -32,8 +33,21 @@ def _contest(seed: int, radius_m: float) -> World:
     return random_world(seed, radius_m=radius_m)
 
 
-# generator name → (maze seed, robot radius) → World
-GENERATORS: dict[str, Callable[[int, float], World]] = {"random": _contest}
+def _kind(kind: str) -> Callable[[int, float], World]:
+    def make(seed: int, radius_m: float) -> World:
+        from mazebot.world.random_kinds import kind_world
+
+        return kind_world(kind, seed)
+
+    return make
+
+
+# generator name → (maze seed, robot radius) → World: `random` is the contest maze,
+# `random-<kind>` each class of `mazebot world random --kind`
+GENERATORS: dict[str, Callable[[int, float], World]] = {
+    "random": _contest,
+    **{f"random-{k}": _kind(k) for k in KINDS if k != "contest"},
+}
 
 
 def parse_seeds(text: str | int | list[int], where: str = "seeds") -> list[int]:
