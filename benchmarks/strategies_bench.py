@@ -2,107 +2,39 @@
 
     .venv/bin/python benchmarks/strategies_bench.py [--seeds 1-20] [--gazebo-seeds 1-3]
         [--kinds spiral,dense,corridors] [--kind-seeds 1-20] [--time 480] [--jobs 2]
-        [--strategies nbv,explore_lite,grid] [--mappers slam] [--out results.json]
+        [--strategies nbv,explore_lite,grid] [--mappers slam] [--out bench/strategies]
 
-Worlds: random contest mazes (`--seeds`), the course's Gazebo worlds (shared/worlds/gazebo,
-`--gazebo-seeds` starts each) and the generator classes of `mazebot world random --kind`
-(`--kinds`, `--kind-seeds` each). Every (world, strategy, mapper) is one full run (robot time
-`--time` s) in a process pool. Per run: coverage (the cells the bound counts), t95 and the
-lower bound (`mazebot bound`), collisions, speed-rule violations and penetration on the true
-geometry, mean linear speed over the exploring part (until "done" or the end), the share of
-ticks above 0.11 m/s and turning in place, whether "done" came below 0.99, and the strategy's
-own step time (process CPU-independent wall time around `step`, mean and worst). The script
-prints one Markdown table per world class (median and worst over its worlds) for
-docs/benchmarks.md, and writes every run's measures as JSON (atomically) with `--out`.
+A thin wrapper over `mazebot bench`: the options become a suite (written to
+`OUT/strategies.yaml`) of random contest mazes (`random:SEEDS`), the course's Gazebo worlds
+(shared/worlds/gazebo, `--gazebo-seeds` starts each) and the generator classes of
+`mazebot world random --kind` (`random-KIND:KIND_SEEDS`); `mazebot bench` runs it (resumable:
+rerunning skips finished runs) and writes `OUT/results.jsonl`, summary.md/.csv and the plots.
+Every row carries coverage (the cells the bound counts), t95 and the lower bound (`mazebot
+bound`), collisions, speed-rule violations and penetration on the true geometry, mean speed,
+the share of ticks above 0.11 m/s and turning in place, whether "done" came below 0.99, and the
+strategy's own step time (wall time around `step`, mean and worst). This script prints its
+own table, one line per world class (median and worst over its worlds), for docs/benchmarks.md.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 import platform
 import statistics
+import subprocess
+import sys
 import time
-from multiprocessing import Pool
 from pathlib import Path
 from typing import Any
 
-from bench_common import parse_seeds, shared_dir
+import yaml
+
+from bench_common import shared_dir
 from mazebot.atomic import atomic_write_text
 
 GAZEBO = Path(os.environ.get("MAZEBOT_GAZEBO_DIR", shared_dir() / "worlds" / "gazebo"))
-
-
-def _world(ref: str, seed: int) -> tuple[Any, str, str]:
-    from mazebot.cli.run import resolve_world
-    from mazebot.world.random_kinds import kind_world
-
-    if ref.startswith("kind:"):
-        kind = ref[5:]
-        return kind_world(kind, seed), f"{kind}-{seed}", kind
-    if ref == "random":
-        return resolve_world(None, seed), f"random-{seed}", "contest"
-    return resolve_world(Path(ref), seed), f"{Path(ref).stem}@{seed}", "course"
-
-
-def run_one(job: tuple[str, int, str, str, float]) -> dict[str, Any]:
-    import numpy as np
-
-    from mazebot.eval.explorable import lower_bound
-    from mazebot.eval.truth import GroundTruth
-    from mazebot.runner import Episode, RunSpec, run_episode
-
-    world_ref, seed, strategy, mapper, time_s = job
-    world, name, klass = _world(world_ref, seed)
-    steps: list[float] = []
-
-    def timed(ep: Episode) -> None:
-        if getattr(ep.strategy, "_timed", False):
-            return
-        inner = ep.strategy.step
-
-        def step(*args: Any) -> Any:
-            t0 = time.perf_counter()
-            out = inner(*args)
-            steps.append(time.perf_counter() - t0)
-            return out
-
-        ep.strategy.step = step  # type: ignore[method-assign]
-        ep.strategy._timed = True  # type: ignore[attr-defined]
-
-    t0 = time.perf_counter()
-    res = run_episode(
-        RunSpec(world, strategy=strategy, mapper=mapper, seed=seed, time_s=time_s), on_tick=timed
-    )
-    wall = time.perf_counter() - t0
-    m = res.measures
-    lb = lower_bound(GroundTruth(world, world.start).analysis)
-    v = np.abs(res.trajectory[:, 12])
-    w = np.abs(res.trajectory[:, 13])
-    t95 = m["t95_s"]
-    return {
-        "world": name,
-        "class": klass,
-        "seed": seed,
-        "strategy": strategy,
-        "mapper": mapper,
-        "wall_s": wall,
-        "end": res.end_reason,
-        "robot_time_s": res.robot_time_s,
-        **{k: m[k] for k in ("coverage", "t95_s", "collisions", "violations", "max_penetration_m")},
-        "bound_t95_s": lb.t95_s,
-        "t95_over_bound": (t95 / lb.t95_s) if (t95 is not None and lb.t95_s > 0) else None,
-        "mean_speed_mps": float(v.mean()) if len(v) else 0.0,
-        "fast_share": float(np.mean(v > 0.11)) if len(v) else 0.0,
-        "turn_in_place_share": float(np.mean((v < 0.02) & (w > 0.2))) if len(v) else 0.0,
-        "done_below_099": res.end_reason == "done" and m["coverage"] < 0.99,
-        "step_mean_ms": 1e3 * statistics.fmean(steps[1:]) if len(steps) > 1 else 0.0,
-        "step_max_ms": 1e3 * max(steps[1:]) if len(steps) > 1 else 0.0,
-        "distance_m": m["distance_m"],
-        "ate_m": m["ate_m"],
-    }
 
 
 def _med_worst(xs: list[float], worst: Any = max, fmt: str = "{:.3f}") -> str:
@@ -141,6 +73,26 @@ def table(rows: list[dict[str, Any]]) -> str:
     return head + "\n".join(lines) + "\n"
 
 
+CLASSES = {"random": "contest"}  # bench world class -> this table's class names
+
+
+def suite(a: argparse.Namespace) -> dict[str, Any]:
+    """The sweep as a `mazebot bench` suite (the same options as before the move)."""
+    worlds: list[Any] = [f"random:{a.seeds}"] if a.seeds else []
+    if a.gazebo_seeds and sorted(GAZEBO.glob("*.world")):
+        worlds.append({"source": str(GAZEBO), "seeds": a.gazebo_seeds})
+    worlds += [f"random-{k}:{a.kind_seeds}" for k in filter(None, a.kinds.split(","))]
+    return {"name": "strategies", "worlds": worlds, "strategies": a.strategies.split(","),
+            "mappers": a.mappers.split(","), "time": a.time}  # fmt: skip
+
+
+def table_row(r: dict[str, Any]) -> dict[str, Any]:
+    """A `mazebot bench` row in this table's terms."""
+    klass = r["world_class"]
+    klass = "course" if klass == GAZEBO.name else CLASSES.get(klass, klass.removeprefix("random-"))
+    return {**r, "class": klass, "end": r.get("end_reason")}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", default="1-20", help="random contest mazes, e.g. 1-50 or 1,4,7")
@@ -151,34 +103,41 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=2, help="worker processes")
     ap.add_argument("--strategies", default="nbv,explore_lite,grid")
     ap.add_argument("--mappers", default="slam")
-    ap.add_argument("--out", type=Path, default=None, help="write every run's measures (JSON)")
+    ap.add_argument("--out", type=Path, default=Path("bench/strategies"),
+                    help="the mazebot bench directory (results.jsonl, summary, plots); resumable")  # fmt: skip
     a = ap.parse_args()
-    worlds: list[tuple[str, int]] = [("random", s) for s in parse_seeds(a.seeds)]
-    for w in sorted(GAZEBO.glob("*.world")):
-        worlds += [(str(w), s) for s in parse_seeds(a.gazebo_seeds)]
-    for kind in filter(None, a.kinds.split(",")):
-        worlds += [(f"kind:{kind}", s) for s in parse_seeds(a.kind_seeds)]
-    jobs = [
-        (w, s, st, mp, a.time)
-        for (w, s) in worlds
-        for st in a.strategies.split(",")
-        for mp in a.mappers.split(",")
-    ]
+    from mazebot.bench.results import RESULTS_NAME, ResultsFile
+    from mazebot.bench.suite import build_suite
+    from mazebot.bench.sweep import ordered
+    from mazebot.config import MazebotConfig
+
+    data = suite(a)
+    jobs = build_suite(data, "strategies_bench", Path.cwd(), MazebotConfig()).jobs()
+    a.out.mkdir(parents=True, exist_ok=True)
+    suite_file = a.out / "strategies.yaml"
+    atomic_write_text(suite_file, yaml.safe_dump(data, sort_keys=False))
     t0 = time.perf_counter()
-    with Pool(a.jobs) as pool:
-        rows = pool.map(run_one, jobs, chunksize=1)
+    cmd = [sys.executable, "-m", "mazebot", "bench", str(suite_file), "--out", str(a.out),
+           "--jobs", str(a.jobs), "--worst", "4", "--quiet"]  # fmt: skip
+    p = subprocess.run(cmd, env={**os.environ, "NUMBA_NUM_THREADS": "1"}, check=False)
+    if p.returncode != 0:
+        raise SystemExit(p.returncode)
     wall = time.perf_counter() - t0
+    rows = [table_row(r) for r in ordered(jobs, ResultsFile(a.out / RESULTS_NAME).load())]
+    ok = [r for r in rows if r.get("status") == "ok"]
     print(
-        f"{len(rows)} runs, {a.time:g} s robot time each, {a.jobs} processes, "
-        f"{wall:.0f} s wall on {platform.machine()} / {os.cpu_count()} cpus, "
-        f"python {platform.python_version()}, load {os.getloadavg()[0]:.1f}\n"
+        f"{len(rows)} runs ({len(rows) - len(ok)} failed), {a.time:g} s robot time each, "
+        f"{a.jobs} processes, {wall:.0f} s wall (this invocation; finished runs are skipped) on "
+        f"{platform.machine()} / {os.cpu_count()} cpus, python {platform.python_version()}, "
+        f"load {os.getloadavg()[0]:.1f}\n"
     )
-    print(table(rows))
-    for r in rows:
+    print(table(ok))
+    for r in ok:
         if r["violations"] or r["max_penetration_m"] > 1e-6:
-            print(f"VIOLATION/PENETRATION: {r}")
-    if a.out is not None:
-        atomic_write_text(a.out, json.dumps({"wall_s": wall, "runs": rows}, indent=1))
+            print(f"VIOLATION/PENETRATION: {r['key']}")
+    for r in rows:
+        if r.get("status") != "ok":
+            print(f"FAILED {r['key']}: {r.get('error')}")
 
 
 if __name__ == "__main__":
