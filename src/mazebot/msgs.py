@@ -103,6 +103,26 @@ class BumperEvent:
     state: int
 
 
+# kobuki_msgs/BumperEvent's definition and md5, for the ROS adapter and the bag writer
+BUMPER_EVENT_MD5 = "ffe360cd50f14f9251d9844083e72ac5"
+BUMPER_EVENT_TEXT = """# Provides a bumper event.
+# This message is generated whenever a particular bumper is pressed or released.
+# Note that, despite bumper field on SensorState messages, state of MIDDLE bumper is notified.
+
+# bumper
+uint8 LEFT   = 0
+uint8 CENTER = 1
+uint8 RIGHT  = 2
+
+# state
+uint8 RELEASED = 0
+uint8 PRESSED  = 1
+
+uint8 bumper
+uint8 state
+"""
+
+
 BUMPER_NAMES = ("left", "center", "right")
 
 

@@ -50,7 +50,7 @@ def typestore() -> Any:
     """ROS 1 Noetic's message types plus tf2_msgs/TFMessage and kobuki_msgs/BumperEvent."""
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
-    from mazebot.ros.kobuki import BUMPER_EVENT_TEXT
+    from mazebot.msgs import BUMPER_EVENT_TEXT
 
     ts = get_typestore(Stores.ROS1_NOETIC)
     extra = {}

@@ -9,23 +9,9 @@ from __future__ import annotations
 import struct
 from typing import Any, ClassVar
 
-BUMPER_EVENT_MD5 = "ffe360cd50f14f9251d9844083e72ac5"
-BUMPER_EVENT_TEXT = """# Provides a bumper event.
-# This message is generated whenever a particular bumper is pressed or released.
-# Note that, despite bumper field on SensorState messages, state of MIDDLE bumper is notified.
+from mazebot.msgs import BUMPER_EVENT_MD5, BUMPER_EVENT_TEXT
 
-# bumper
-uint8 LEFT   = 0
-uint8 CENTER = 1
-uint8 RIGHT  = 2
-
-# state
-uint8 RELEASED = 0
-uint8 PRESSED  = 1
-
-uint8 bumper
-uint8 state
-"""
+__all__ = ["BUMPER_EVENT_MD5", "BUMPER_EVENT_TEXT", "bumper_event_class"]
 
 
 def bumper_event_class() -> type:
