@@ -69,14 +69,15 @@ def rows_of(out: Path) -> list[dict[str, Any]]:
     return list(rows.values())
 
 
-def outputs_missing(out: Path) -> int:
-    """Kept run directories lacking a file (every run keeps its outputs with --keep maps)."""
+def outputs_missing(out: Path, n_runs: int) -> int:
+    """Runs without a complete output directory (with --keep maps every run writes one)."""
     runs = out / "runs"
-    if not runs.is_dir():
-        return 0
-    return sum(
-        1 for d in runs.iterdir() if d.is_dir() and not all((d / n).is_file() for n in RUN_FILES)
+    complete = (
+        sum(1 for d in runs.iterdir() if d.is_dir() and all((d / n).is_file() for n in RUN_FILES))
+        if runs.is_dir()
+        else 0
     )
+    return n_runs - complete
 
 
 def _med(xs: list[float], fmt: str = ".3f") -> str:
@@ -114,7 +115,7 @@ def table(out: Path, presets: list[str]) -> tuple[str, dict[str, Any]]:
         reached = sum(1 for r in ok if r["t95_s"] is not None)
         summary[p] = {"runs": len(rs), "crashes": len(rs) - len(ok)}
         lines.append(
-            f"| {p} | {len(rs)} | {len(rs) - len(ok)} / {outputs_missing(out / p)} "
+            f"| {p} | {len(rs)} | {len(rs) - len(ok)} / {outputs_missing(out / p, len(rs))} "
             f"| {_med(cov)} / {min(cov, default=float('nan')):.3f} "
             f"| {_med(bcov)} / {min(bcov, default=float('nan')):.3f} "
             f"| {_med(bumps, 'g')} / {max(bumps, default=0)} "
