@@ -112,10 +112,17 @@ def test_a_client_that_never_reads_does_not_hold_the_run(live: LiveServer) -> No
 
     The socket buffers take the first few MB (a frame is ~4 kB; on a loaded machine nearly
     every frame goes out one by one), so the feed goes on in chunks until the stalled client's
-    count stops moving; how many frames that takes depends on the load, the outcome does not.
+    count stops moving — or until the server's keepalive (no pong within 20 s) closes it, which
+    a slow, loaded machine reaches first. How long that takes depends on the load; the outcome
+    for the run and the reading client does not.
     """
     chunk, max_chunks = 200, 40  # 8000 frames ≈ 30 MB offered: far beyond any socket buffer
     stalled = stalled_ws_client(live.port)
+    peer = "{}:{}".format(*stalled.getsockname())
+
+    def stalled_stats() -> dict | None:
+        return next((c for c in live._health()["client_stats"] if c["peer"] == peer), None)
+
     try:
         source = synthetic_frames(chunk * (max_chunks + 1), map_every=1)
 
@@ -125,32 +132,34 @@ def test_a_client_that_never_reads_does_not_hold_the_run(live: LiveServer) -> No
             last_t = frames[-1].t_s - 1e-6
             return await collect(good, lambda r: r["type"] == "frame" and r["t_s"] >= last_t, 30)
 
-        async def main() -> tuple[list[dict], list[dict], list[dict], float]:
+        async def main() -> tuple[dict | None, dict | None, list[dict], float]:
             async with websockets.connect(ws_url(live)) as good:
                 await collect(good, lambda r: r["type"] == "hello")
+                assert stalled_stats() is not None
                 history: list[int] = []
                 for _ in range(max_chunks):
                     await feed_chunk(good)
-                    stuck = min(live._health()["client_stats"], key=lambda c: c["sent"])
-                    history.append(stuck["sent"])
+                    s = stalled_stats()
+                    if s is None:
+                        break  # closed by the server's keepalive
+                    history.append(s["sent"])
                     if len(history) >= 3 and history[-1] == history[-3]:
                         break  # unchanged over two chunks: held at a full socket
-                before = live._health()["client_stats"]
+                before = stalled_stats()
                 t0 = time.perf_counter()
                 recs = await feed_chunk(good)
                 elapsed = time.perf_counter() - t0
-                return before, live._health()["client_stats"], recs, elapsed
+                return before, stalled_stats(), recs, elapsed
 
         before, after, recs, elapsed = asyncio.run(main())
     finally:
         stalled.close()
-    assert len(after) == 2
-    stuck_before = min(before, key=lambda c: c["sent"])
-    stuck = min(after, key=lambda c: c["sent"])
     seen = live.frames_seen
-    # the stalled client took what the socket buffers hold, then nothing more ...
-    assert stuck["sent"] == stuck_before["sent"] and stuck["sent"] + stuck["dropped"] < seen
-    assert stuck["sent"] < max(c["sent"] for c in after)
+    if before is not None and after is not None:
+        # the stalled client took what the socket buffers hold, then nothing more ...
+        assert after["sent"] == before["sent"] and after["sent"] + after["dropped"] < seen
+    else:
+        assert after is None  # ... or the server let go of it
     # ... while the reading client saw the run to its last frame, without waiting on it
     assert recs[-1]["t_s"] == pytest.approx((seen - 1) * 0.1)
     assert elapsed < 30  # generous: a chunk takes well under a second unloaded

@@ -31,10 +31,12 @@ PATH_STEP_M = 0.02  # a path point every 2 cm of travel
 
 class _Client:
     __slots__ = (
-        "dropped", "end_sent", "frame_seq", "header_sent", "map_version", "path_n", "sent", "wake"
+        "dropped", "end_sent", "frame_seq", "header_sent", "map_version", "path_n", "peer", "sent",
+        "wake",
     )  # fmt: skip
 
-    def __init__(self) -> None:
+    def __init__(self, peer: str = "") -> None:
+        self.peer = peer  # "host:port" of the client, for the health report
         self.wake = asyncio.Event()
         self.header_sent = False
         self.map_version: int | None = None
@@ -110,7 +112,9 @@ class LiveServer:
             "frames_seen": self.frames_seen,
             "frames_published": self.frames_published,
             "ended": self._ended,
-            "client_stats": [{"sent": c.sent, "dropped": c.dropped} for c in clients],
+            "client_stats": [
+                {"peer": c.peer, "sent": c.sent, "dropped": c.dropped} for c in clients
+            ],
         }
 
     # ------------------------------------------------------------------ simulation thread
@@ -230,7 +234,8 @@ class LiveServer:
 
     async def _handle_ws(self, ws: WebSocket) -> None:
         await ws.accept()
-        client = _Client()
+        peer = f"{ws.client.host}:{ws.client.port}" if ws.client else ""
+        client = _Client(peer)
         client.frame_seq = max(0, self._frame_seq - 1)  # so the latest frame goes out first
         client.wake.set()
         self._clients.add(client)  # counted from the handshake on
