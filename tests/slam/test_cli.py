@@ -82,3 +82,40 @@ def test_bad_inputs_exit_2_with_one_line(tmp_path: Path) -> None:
     cfg.write_text("slam:\n  offline:\n    particlez: 3\n")
     p = _mazebot("slam", str(junk), "--config", str(cfg))
     assert p.returncode == 2 and "particles" in p.stderr
+
+
+def test_graph_backend_writes_every_output_with_its_closures(tmp_path: Path) -> None:
+    log, stamps, truth = _carmen(tmp_path / "room.log", n=200)
+    rel = _relations(tmp_path / "room.relations", stamps, truth)
+    out = tmp_path / "out"
+    p = _mazebot("slam", str(log), "--out", str(out), "--relations", str(rel), "--backend",
+                 "graph", "--quiet")  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    for name in ("map.pgm", "map.yaml", "map.png", "poses.txt", "slam.json"):
+        assert (out / name).stat().st_size > 0
+    report = json.loads((out / "slam.json").read_text())
+    assert report["backend"] == "graph" and report["settings"]["backend"] == "graph"
+    assert set(report["loop_closures"]) == {"found", "kept"}
+    assert report["relations"]["trans_mean_m"] < 0.05
+    assert np.loadtxt(out / "poses.txt").shape == (len(stamps), 4)
+    p = _mazebot("slam", str(log), "--out", str(tmp_path / "o2"), "--backend", "kalman")
+    assert p.returncode == 2 and p.stderr.count("\n") == 1 and "--backend" in p.stderr
+
+
+def test_closures_are_drawn_on_the_png() -> None:
+    from io import BytesIO
+
+    from PIL import Image
+
+    from mazebot.cli.slam import _png
+    from mazebot.mapping.grid import OccupancyGrid
+
+    grid = OccupancyGrid(0.1, 0.0, 0.0, np.zeros((50, 50), dtype=np.int8))
+    loops = np.array([[0.5, 0.5, 4.5, 0.5, 1.0], [0.5, 4.0, 4.5, 4.0, 0.0]])
+    img = np.asarray(Image.open(BytesIO(_png(grid, loops))).convert("RGB"))
+    kept = img[50 - 5, 10:40]  # y = 0.5 m: row h − y / res
+    dropped = img[50 - 40, 10:40]  # y = 4.0 m
+    assert (kept == [0, 170, 0]).all(axis=1).mean() > 0.9
+    assert (dropped == [230, 0, 0]).all(axis=1).mean() > 0.9
+    plain = np.asarray(Image.open(BytesIO(_png(grid))))
+    assert plain.ndim == 2 and (plain == 254).all()

@@ -1,9 +1,11 @@
 """`mazebot slam FILE`: SLAM over a recorded log (ROS 1 bag or CARMEN log).
 
-A thin adapter: reads the log (`mazebot.record`), runs `mazebot.slam.offline.run_log` with a
-progress bar, and writes DIR/map.pgm, map.yaml, map.png, poses.txt (``stamp x y yaw`` per scan,
-map frame) and slam.json (settings, wall time, peak memory, warnings, relation error), each
-atomically. With --relations it prints the relative-pose error of Kümmerle et al. 2009.
+A thin adapter: reads the log (`mazebot.record`), runs the chosen back end
+(`--backend rbpf`: `mazebot.slam.offline.run_log`, the particle filter; `--backend graph`:
+`mazebot.slam.graph_offline.run_log_graph`, the pose graph with loop closures) with a progress
+bar, and writes DIR/map.pgm, map.yaml, map.png (with the graph's loop closures drawn: kept
+green, rejected red), poses.txt (``stamp x y yaw`` per scan, map frame) and slam.json
+(settings, wall time, peak memory, warnings, relation error, closures), each atomically. With --relations it prints the relative-pose error of Kümmerle et al. 2009.
 Every bad input is a MazebotError: one line on stderr, exit code 2.
 """
 
@@ -40,15 +42,29 @@ def read_log(path: Path, scan_topic: str, odom_topic: str):  # -> RecordedLog
     return read_carmen(path)
 
 
-def _png(grid) -> bytes:
-    from PIL import Image
+def _png(grid, loops: np.ndarray | None = None) -> bytes:
+    """The map as a PNG; loop closures (rows x_a, y_a, x_b, y_b, kept) drawn as lines between
+    the two nodes they tie, green when kept, red when the false-closure check dropped them."""
+    from PIL import Image, ImageDraw
 
     g = grid.data[::-1]
     img = np.full(g.shape, 205, dtype=np.uint8)
     img[g == 0] = 254
     img[g == 100] = 0
+    im = Image.fromarray(img)
+    if loops is not None and len(loops):
+        im = im.convert("RGB")
+        draw = ImageDraw.Draw(im)
+        h, r = g.shape[0], grid.resolution_m
+
+        def px(x: float, y: float) -> tuple[float, float]:
+            return (x - grid.origin_x_m) / r, h - (y - grid.origin_y_m) / r
+
+        for xa, ya, xb, yb, kept in loops:
+            colour = (0, 170, 0) if kept else (230, 0, 0)
+            draw.line([px(xa, ya), px(xb, yb)], fill=colour, width=1)
     buf = io.BytesIO()
-    Image.fromarray(img).save(buf, format="PNG")
+    im.save(buf, format="PNG")
     return buf.getvalue()
 
 
@@ -65,6 +81,12 @@ def slam_cmd(
         help="Particles.",
         show_default="slam.particles of the config, 60",
     ),
+    backend: str | None = typer.Option(
+        None,
+        "--backend",
+        help="rbpf (particle filter) or graph (pose graph with loop "
+        "closures); default: the config's slam.backend.",
+    ),
     scan_topic: str = typer.Option("/scan", "--scan-topic", help="LaserScan topic of the bag."),
     odom_topic: str = typer.Option("/odom", "--odom-topic", help="Odometry topic of the bag."),
     config: Path | None = typer.Option(
@@ -78,7 +100,7 @@ def slam_cmd(
         show_default="off",
     ),
 ) -> None:
-    """Map a recorded log with mazebot's particle-filter SLAM."""
+    """Map a recorded log with mazebot's SLAM (particle filter or pose graph)."""
     from rich.console import Console
     from rich.progress import (
         BarColumn,
@@ -93,6 +115,7 @@ def slam_cmd(
     from mazebot.config import load_config, with_overrides
     from mazebot.msgs import Pose2D
     from mazebot.record.mapfile import write_map
+    from mazebot.slam.graph_offline import run_log_graph
     from mazebot.slam.offline import run_log
     from mazebot.slam.relations import load_relations, relation_error
 
@@ -100,7 +123,12 @@ def slam_cmd(
     cfg = load_config(config)
     if particles is not None:
         cfg = with_overrides(cfg, {"slam.offline.particles": particles}, "--particles")
+    if backend is not None:
+        if backend not in ("rbpf", "graph"):
+            raise ConfigError(f"--backend: unknown back end {backend!r}; use rbpf or graph")
+        cfg = with_overrides(cfg, {"slam.backend": backend}, "--backend")
     slam_cfg = cfg.slam.offline
+    use_graph = cfg.slam.backend == "graph"
     rel = load_relations(relations) if relations is not None else None
     log = read_log(file, scan_topic, odom_topic)
     console = Console(stderr=True)
@@ -112,7 +140,9 @@ def slam_cmd(
         BarColumn(),
         MofNCompleteColumn(),
         TextColumn(
-            "scans · {task.fields[steps]} updates · {task.fields[res]} resamples · {task.fields[mb]} MB"
+            "scans · {task.fields[steps]} updates · {task.fields[res]} "
+            + ("closures" if use_graph else "resamples")
+            + " · {task.fields[mb]} MB"
         ),
         TimeElapsedColumn(),
         TimeRemainingColumn(),
@@ -127,7 +157,16 @@ def slam_cmd(
                 task, completed=done, steps=pf.steps, res=pf.resamples, mb=pf.pool.nbytes >> 20
             )
 
-        result = run_log(log, slam_cfg, np.random.default_rng(seed), mount, progress=tick)
+        def tick_graph(done: int, total: int, info) -> None:
+            progress.update(
+                task, completed=done, steps=info.steps, res=info.closures, mb=info.map_bytes >> 20
+            )
+
+        rng = np.random.default_rng(seed)
+        if use_graph:
+            result = run_log_graph(log, slam_cfg, cfg.slam.graph, rng, mount, progress=tick_graph)
+        else:
+            result = run_log(log, slam_cfg, rng, mount, progress=tick)
     wall_s = time.perf_counter() - t0
     for w in result.warnings[len(log.warnings) :]:
         console.print(f"mazebot: warning: {w}", markup=False, highlight=False, soft_wrap=True)
@@ -139,7 +178,7 @@ def slam_cmd(
             f"{out}: --out: cannot create the directory ({e.strerror}); pick another"
         ) from None
     write_map(result.grid, out)
-    atomic_write_bytes(out / "map.png", _png(result.grid))
+    atomic_write_bytes(out / "map.png", _png(result.grid, result.loops))
     lines = [
         f"{t:.6f} {x:.4f} {y:.4f} {a:.5f}"
         for t, (x, y, a) in zip(result.stamps_s, result.poses, strict=True)
@@ -149,10 +188,18 @@ def slam_cmd(
         "input": str(file),
         "scans": len(result.stamps_s),
         "processed_scans": int(result.processed.sum()),
+        "backend": cfg.slam.backend,
         "resamples": result.resamples,
+        "loop_closures": {
+            "found": len(result.loops),
+            "kept": int(result.loops[:, 4].sum()) if len(result.loops) else 0,
+        },
         "seed": seed,
         "laser_mount": [mount.x_m, mount.y_m, mount.yaw_rad],
         "settings": slam_cfg.model_dump(mode="json", by_alias=True),
+        **(
+            {"graph_settings": cfg.slam.graph.model_dump(mode="json")} if use_graph else {}
+        ),
         "wall_time_s": round(wall_s, 2),
         "peak_memory_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1),
         "map_tiles": result.tiles,

@@ -13,6 +13,8 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from mazebot.slam.graph_config import GraphConfig
+
 MAX_TILES_A_SIDE = 512  # of the map a particle may cover: its tile table is this squared
 
 
@@ -188,6 +190,12 @@ class SlamConfig(BaseModel):
 
     offline: FilterConfig = FilterConfig()
     live: FilterConfig = FilterConfig(**LIVE_DEFAULTS)
+    backend: Literal["rbpf", "graph"] = Field(
+        "rbpf",
+        description="offline (`mazebot slam`): the particle filter, or the pose graph with loop "
+        "closures (section `graph`; it shares `offline`'s matcher and map settings)",
+    )
+    graph: GraphConfig = GraphConfig()
 
     @model_validator(mode="before")
     @classmethod

@@ -44,6 +44,52 @@ def _compose(p: np.ndarray, d: np.ndarray) -> np.ndarray:
     return out
 
 
+def matcher_prm(cfg: FilterConfig) -> np.ndarray:
+    """The `prm` vector of `matcher.evaluate` for these settings."""
+    return np.array(
+        [
+            cfg.occ_threshold,
+            cfg.sigma_score_m**2,
+            cfg.sigma_lik_m**2,
+            cfg.null_lik,
+            cfg.yaw_starts,
+            cfg.yaw_start_step_rad,
+            1.0 if cfg.point_to_line else 0.0,
+        ]
+    )
+
+
+def matcher_steps(cfg: FilterConfig, n_beams: int, lattice: bool) -> np.ndarray:
+    """The `steps` vector of `matcher.match_all` for a scan of `n_beams` matching beams."""
+    return np.array(
+        [
+            cfg.lstep_m,
+            cfg.astep_rad,
+            cfg.match_levels,
+            cfg.min_score_frac * n_beams,
+            cfg.lattice_m,
+            cfg.lattice_rad,
+            cfg.likelihood_gain,
+            1.0 if lattice else 0.0,
+            cfg.rescue_score_frac,
+            cfg.rescue_yaw_step_rad,
+        ]
+    )
+
+
+def motion_sigma(cfg: FilterConfig, delta: np.ndarray) -> np.ndarray:
+    """σ (x, y, yaw) of the odometry motion model (gmapping's four terms) for one increment."""
+    trans = math.hypot(delta[0], delta[1])
+    rot = abs(delta[2])
+    return np.array(
+        [
+            max(cfg.srr * abs(delta[0]) + cfg.str_ * rot, cfg.min_sigma_m),
+            max(cfg.srr * abs(delta[1]) + cfg.str_ * rot, cfg.min_sigma_m),
+            max(cfg.stt * rot + cfg.srt * trans, cfg.min_sigma_rad),
+        ]
+    )
+
+
 class ParticleFilter:
     """The filter state; not thread-safe, one instance per run."""
 
@@ -73,17 +119,7 @@ class ParticleFilter:
         self.map_version = 0
         self._grid: OccupancyGrid | None = None
         self._grid_version = -1
-        self._prm = np.array(
-            [
-                cfg.occ_threshold,
-                cfg.sigma_score_m**2,
-                cfg.sigma_lik_m**2,
-                cfg.null_lik,
-                cfg.yaw_starts,
-                cfg.yaw_start_step_rad,
-                1.0 if cfg.point_to_line else 0.0,
-            ]
-        )
+        self._prm = matcher_prm(cfg)
 
     @property
     def steps(self) -> int:
@@ -128,15 +164,7 @@ class ParticleFilter:
 
     def _predict_and_correct(self, delta: np.ndarray, beams: Beams) -> None:
         cfg, n = self.cfg, self.n
-        trans = math.hypot(delta[0], delta[1])
-        rot = abs(delta[2])
-        sig = np.array(
-            [
-                max(cfg.srr * abs(delta[0]) + cfg.str_ * rot, cfg.min_sigma_m),
-                max(cfg.srr * abs(delta[1]) + cfg.str_ * rot, cfg.min_sigma_m),
-                max(cfg.stt * rot + cfg.srt * trans, cfg.min_sigma_rad),
-            ]
-        )
+        sig = motion_sigma(cfg, delta)
         noisy = delta[None, :] + sig[None, :] * self.rng.standard_normal((n, 3))
         predicted = _compose(self.poses, noisy)
         prior = _compose(self.poses, np.repeat(delta[None, :], n, axis=0))
@@ -145,20 +173,7 @@ class ParticleFilter:
         normals = self.rng.standard_normal((n, 3))
         n_beams = len(beams.match_x)
         if n_beams >= 3:
-            steps = np.array(
-                [
-                    cfg.lstep_m,
-                    cfg.astep_rad,
-                    cfg.match_levels,
-                    cfg.min_score_frac * n_beams,
-                    cfg.lattice_m,
-                    cfg.lattice_rad,
-                    cfg.likelihood_gain,
-                    1.0 if cfg.proposal == "gaussian" else 0.0,
-                    cfg.rescue_score_frac,
-                    cfg.rescue_yaw_step_rad,
-                ]
-            )
+            steps = matcher_steps(cfg, n_beams, cfg.proposal == "gaussian")
             poses, dlogw, _scores = match_all(
                 self.pool.tables, self.pool.cells, self.pool.res, self.pool.origin_m,
                 self.pool.tile, prior if cfg.match_from == "odometry" else predicted, prior, self.mount, beams.match_x, beams.match_y,

@@ -15,7 +15,7 @@ processed scan). Warnings (gaps, scans without hits) are returned, never raised.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -39,6 +39,8 @@ class SlamResult:
     tiles: int
     map_bytes: int
     warnings: tuple[str, ...]
+    # graph back end: loop closures as rows (x_a, y_a, x_b, y_b, kept) in the map frame
+    loops: np.ndarray = field(default_factory=lambda: np.zeros((0, 5)))
 
 
 def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -58,8 +60,15 @@ def refine_poses(
     """Match scans `todo` against the best particle's final map, starting from `poses`, with
     the odometry prior of `refine_odometry_weight`: σ from the motion model applied to the
     odometry `since` (n,3) the last processed scan."""
-    cfg, pool = pf.cfg, pf.pool
-    table = pool.tables[pf.best]
+    return refine_against(
+        pf.cfg, pf.pool, pf.pool.tables[pf.best], pf.mount, pf._prm, scans, poses, todo, since
+    )
+
+
+def refine_against(
+    cfg: FilterConfig, pool, table, mount, prm, scans, poses: np.ndarray, todo, since: np.ndarray
+) -> np.ndarray:
+    """`refine_poses` against any one map (`table` of tile ids in `pool`)."""
     out = poses.copy()
     trans = np.hypot(since[:, 0], since[:, 1])
     rot = np.abs(since[:, 2])
@@ -72,8 +81,8 @@ def refine_poses(
             continue
         isig = np.array([w / s_xy[i], w / s_xy[i], w / s_a[i]])
         out[i], _ok = refine(
-            table, pool.cells, pool.res, pool.origin_m, pool.tile, poses[i], pf.mount, b.match_x,
-            b.match_y, b.free_x, b.free_y, pf._prm, cfg.lstep_m, cfg.astep_rad, cfg.match_levels,
+            table, pool.cells, pool.res, pool.origin_m, pool.tile, poses[i], mount, b.match_x,
+            b.match_y, b.free_x, b.free_y, prm, cfg.lstep_m, cfg.astep_rad, cfg.match_levels,
             cfg.min_score_frac * len(b.match_x), isig,
         )  # fmt: skip
     return out
