@@ -94,7 +94,7 @@ def test_graph_backend_writes_every_output_with_its_closures(tmp_path: Path) -> 
     for name in ("map.pgm", "map.yaml", "map.png", "poses.txt", "slam.json"):
         assert (out / name).stat().st_size > 0
     report = json.loads((out / "slam.json").read_text())
-    assert report["backend"] == "graph" and report["settings"]["backend"] == "graph"
+    assert report["backend"] == "graph" and report["graph_settings"]["submap_nodes"] > 0
     assert set(report["loop_closures"]) == {"found", "kept"}
     assert report["relations"]["trans_mean_m"] < 0.05
     assert np.loadtxt(out / "poses.txt").shape == (len(stamps), 4)

@@ -8,24 +8,18 @@ import numpy as np
 from slam_synth import drifting_odometry, path, scan_at
 
 from mazebot.msgs import Pose2D
-from mazebot.slam.config import SlamConfig
+from mazebot.slam.config import FilterConfig
 from mazebot.slam.correlative import likelihood_field, precompute, search
+from mazebot.slam.graph_config import GraphConfig
 from mazebot.slam.graph_offline import run_log_graph
 from mazebot.slam.log import RecordedLog
 
-CFG = SlamConfig()
-GRAPH = CFG.model_copy(
-    update={
-        "backend": "graph",
-        "graph": CFG.graph.model_copy(
-            update={
-                "submap_nodes": 12,
-                "loop_min_gap_nodes": 24,
-                "node_linear_m": 0.15,
-                "loop_min_score": 0.75,  # a small room: half of it fits the search window
-            }
-        ),
-    }
+CFG = FilterConfig()
+GRAPH = GraphConfig(
+    submap_nodes=12,
+    loop_min_gap_nodes=24,
+    node_linear_m=0.15,
+    loop_min_score=0.75,  # a small room: half of it fits the search window
 )
 
 
@@ -48,19 +42,17 @@ def _ate(est: np.ndarray, truth: np.ndarray) -> float:
 
 def test_loops_are_closed_and_the_drift_is_gone() -> None:
     log, truth = _twice_around()
-    res = run_log_graph(log, GRAPH, np.random.default_rng(0), Pose2D())
+    res = run_log_graph(log, CFG, GRAPH, np.random.default_rng(0), Pose2D())
     assert res.poses.shape == (len(truth), 3) and res.processed.sum() == res.steps
     assert len(res.loops) > 0 and res.loops[:, 4].sum() > 0
     odom = log.odom_xyyaw - log.odom_xyyaw[0]
-    no_loops = GRAPH.model_copy(
-        update={"graph": GRAPH.graph.model_copy(update={"loop_min_score": 1.0})}
-    )
-    open_loop = run_log_graph(log, no_loops, np.random.default_rng(0), Pose2D())
+    no_loops = GRAPH.model_copy(update={"loop_min_score": 1.0})
+    open_loop = run_log_graph(log, CFG, no_loops, np.random.default_rng(0), Pose2D())
     assert len(open_loop.loops) == 0
     assert _ate(res.poses, truth) < 0.7 * _ate(open_loop.poses, truth)
     assert _ate(res.poses, truth) < 0.06 < 3.0 < _ate(odom, truth)
     assert (res.grid.data == 100).sum() > 100
-    again = run_log_graph(log, GRAPH, np.random.default_rng(7), Pose2D())
+    again = run_log_graph(log, CFG, GRAPH, np.random.default_rng(7), Pose2D())
     assert np.array_equal(again.poses, res.poses)  # deterministic
 
 

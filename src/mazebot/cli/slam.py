@@ -197,9 +197,7 @@ def slam_cmd(
         "seed": seed,
         "laser_mount": [mount.x_m, mount.y_m, mount.yaw_rad],
         "settings": slam_cfg.model_dump(mode="json", by_alias=True),
-        **(
-            {"graph_settings": cfg.slam.graph.model_dump(mode="json")} if use_graph else {}
-        ),
+        **({"graph_settings": cfg.slam.graph.model_dump(mode="json")} if use_graph else {}),
         "wall_time_s": round(wall_s, 2),
         "peak_memory_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1),
         "map_tiles": result.tiles,

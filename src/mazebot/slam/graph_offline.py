@@ -36,9 +36,9 @@ from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Pose2D
 from mazebot.slam.beams import Beams, prepare
 from mazebot.slam.config import FilterConfig
-from mazebot.slam.graph_config import GraphConfig
 from mazebot.slam.correlative import search
 from mazebot.slam.filter import _compose, matcher_prm, matcher_steps, motion_sigma
+from mazebot.slam.graph_config import GraphConfig
 from mazebot.slam.log import RecordedLog, odometry_at
 from mazebot.slam.matcher import match_all
 from mazebot.slam.offline import SlamResult, _relative, refine_against
