@@ -1,7 +1,7 @@
-"""Benchmark mazebot's SLAM on the public logs (Intel Research Lab, ACES) against the relations.
+"""Benchmark mazebot's SLAM on the public logs (Intel, ACES, FR079) against the relations.
 
-    .venv/bin/python benchmarks/slam_bench.py [--data DIR] [--logs intel,aces] [--particles N]
-        [--seeds 1-10] [--out results.json]
+    .venv/bin/python benchmarks/slam_bench.py [--data DIR] [--logs intel,aces,fr079]
+        [--backend rbpf|graph] [--particles N] [--seeds 1-10] [--out results.json]
 
 Every (log, seed) runs the real command line, `mazebot slam LOG --relations LOG.relations`, in a
 fresh process (so the wall time includes start-up and loading numba's cache, as a user sees it),
@@ -27,19 +27,25 @@ ROOT = Path(__file__).resolve().parents[1]
 DATA = Path(os.environ.get("MAZEBOT_SLAM_DATA") or shared_dir() / "data" / "slam")
 
 
-def run(log: Path, particles: int | None, seed: int, work: Path) -> dict:
+def run(
+    log: Path, particles: int | None, seed: int, work: Path, backend: str | None = None
+) -> dict:
     out = work / f"{log.stem}-{seed}"
     cmd = [sys.executable, "-m", "mazebot", "slam", str(log), "--out", str(out), "--quiet",
            "--seed", str(seed), "--relations", str(log.with_suffix(".relations"))]  # fmt: skip
     if particles is not None:
         cmd += ["--particles", str(particles)]
+    if backend is not None:
+        cmd += ["--backend", backend]
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
         raise SystemExit(f"{log}: mazebot slam failed: {p.stderr.strip()}")
     rep = json.loads((out / "slam.json").read_text())
     r = rep["relations"]
     return {
-        "log": log.stem, "seed": seed, "particles": rep["settings"]["particles"],
+        "log": log.stem, "seed": seed, "backend": rep.get("backend", "rbpf"),
+        "particles": rep["settings"]["particles"] if rep.get("backend") != "graph" else "-",
+        "closures": rep.get("loop_closures", {}).get("kept", 0),
         "wall_s": rep["wall_time_s"],
         "peak_mb": rep["peak_memory_mb"], "updates": rep["processed_scans"], "scans": rep["scans"],
         "trans_m": r["trans_mean_m"], "trans_std_m": r["trans_std_m"],
@@ -53,25 +59,28 @@ def main() -> None:
     ap.add_argument("--logs", default="intel,aces")
     ap.add_argument("--particles", type=int, default=None, help="default: the config's")
     ap.add_argument("--seeds", default="1")
+    ap.add_argument(
+        "--backend", choices=["rbpf", "graph"], default=None, help="default: the config's"
+    )
     ap.add_argument("--out", type=Path)
     a = ap.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for name in a.logs.split(","):
             for seed in parse_seeds(a.seeds):
-                row = run(a.data / f"{name}.bag", a.particles, seed, Path(tmp))
+                row = run(a.data / f"{name}.bag", a.particles, seed, Path(tmp), a.backend)
                 rows.append(row)
                 print(json.dumps(row), file=sys.stderr)
     print(
         f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}\n"
     )
     print(
-        "| log | seed | particles | updates / scans | translational (m) | rotational (deg) | wall (s) | peak memory (MB) |"
+        "| log | back end | seed | particles | updates / scans | closures kept | translational (m) | rotational (deg) | wall (s) | peak memory (MB) |"
     )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(
-            f"| {r['log']} | {r['seed']} | {r['particles']} | {r['updates']} / {r['scans']} | "
+            f"| {r['log']} | {r['backend']} | {r['seed']} | {r['particles']} | {r['updates']} / {r['scans']} | {r['closures']} | "
             f"{r['trans_m']:.3f} ± {r['trans_std_m']:.3f} | {r['rot_deg']:.2f} ± {r['rot_std_deg']:.2f} | "
             f"{r['wall_s']:.1f} | {r['peak_mb']:.0f} |"
         )

@@ -84,8 +84,8 @@ def slam_cmd(
     backend: str | None = typer.Option(
         None,
         "--backend",
-        help="rbpf (particle filter) or graph (pose graph with loop "
-        "closures); default: the config's slam.backend.",
+        help="rbpf (particle filter) or graph (pose graph with loop closures).",
+        show_default="slam.backend of the config, rbpf",
     ),
     scan_topic: str = typer.Option("/scan", "--scan-topic", help="LaserScan topic of the bag."),
     odom_topic: str = typer.Option("/odom", "--odom-topic", help="Odometry topic of the bag."),

@@ -166,3 +166,62 @@ def search(
     out[1] = start[1] + bv * res
     out[2] = start[2] + (bj - k0) * angle_step
     return out, best / (255.0 * n)
+
+
+@nb.njit(cache=True, inline="always")
+def _bilinear_sum(field, origin_x, origin_y, res, x, y, a, qx, qy):  # pragma: no cover - numba
+    h, w = field.shape
+    c = math.cos(a)
+    s = math.sin(a)
+    tot = 0.0
+    for p in range(qx.shape[0]):
+        # cell centres carry the values: shift by half a cell
+        fx = (x + c * qx[p] - s * qy[p] - origin_x) / res - 0.5
+        fy = (y + s * qx[p] + c * qy[p] - origin_y) / res - 0.5
+        ix = int(math.floor(fx))
+        iy = int(math.floor(fy))
+        if ix < 0 or iy < 0 or ix + 1 >= w or iy + 1 >= h:
+            continue
+        tx = fx - ix
+        ty = fy - iy
+        tot += (1 - ty) * ((1 - tx) * field[iy, ix] + tx * field[iy, ix + 1]) + ty * (
+            (1 - tx) * field[iy + 1, ix] + tx * field[iy + 1, ix + 1]
+        )
+    return tot
+
+
+@nb.njit(cache=True)
+def polish(field, origin_x, origin_y, res, pose, qx, qy, step_m, step_rad, levels):
+    """Hill-climb the bilinear field sum from `pose` in ±x, ±y, ±yaw steps, halving them
+    `levels` times: sub-cell precision after `search`. Returns the pose and its mean score."""
+    x, y, a = pose[0], pose[1], pose[2]
+    best = _bilinear_sum(field, origin_x, origin_y, res, x, y, a, qx, qy)
+    ls, rs = step_m, step_rad
+    lv = 0
+    while lv < levels:
+        moved = False
+        for m in range(6):
+            cx, cy, ca = x, y, a
+            if m == 0:
+                cx += ls
+            elif m == 1:
+                cx -= ls
+            elif m == 2:
+                cy += ls
+            elif m == 3:
+                cy -= ls
+            elif m == 4:
+                ca += rs
+            else:
+                ca -= rs
+            sc = _bilinear_sum(field, origin_x, origin_y, res, cx, cy, ca, qx, qy)
+            if sc > best:
+                best, x, y, a = sc, cx, cy, ca
+                moved = True
+        if not moved:
+            ls *= 0.5
+            rs *= 0.5
+            lv += 1
+    out = np.empty(3)
+    out[0], out[1], out[2] = x, y, a
+    return out, best / (255.0 * max(1, qx.shape[0]))

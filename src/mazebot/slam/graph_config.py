@@ -39,6 +39,15 @@ class GraphConfig(BaseModel):
     loop_every_nodes: int = Field(
         2, ge=1, description="search loop closures from every this many-th node, 1"
     )
+    loop_wide_every_nodes: int = Field(
+        8,
+        ge=1,
+        description="searches with a window wider than the base one (submaps not tied to the "
+        "node's neighbourhood lately) only from every this many-th node, 1",
+    )
+    loop_max_candidates: int = Field(
+        4, ge=1, description="at most this many submaps searched from one node (the nearest), 1"
+    )
     loop_search_radius_m: float = Field(
         12.0,
         gt=0,

@@ -12,10 +12,14 @@
    `correlative`) against each finished submap whose centre lies within
    `loop_search_radius_m` of the node's current estimate and that holds none of the node's
    last `loop_min_gap_nodes` predecessors, over ±`loop_window_m` and ±`loop_window_rad`
-   around the estimate. A match with mean field value ≥ `loop_min_score` becomes a robust
+   around the estimate (the window grows with the travel since the node's neighbourhood was
+   last tied to that submap; wide searches only from every `loop_wide_every_nodes`-th node, at
+   most `loop_max_candidates` submaps, the nearest). A match with mean field value ≥
+   `loop_min_score`, polished to sub-cell precision on the bilinear field, becomes a robust
    edge between the node and the submap's anchor; the graph is then re-optimised (iSAM2).
-3. **Back end.** At the end a batch optimisation drops closures that remain inconsistent
-   (`reject_chi2`) and optimises again (`posegraph`).
+3. **Back end.** At the end graduated non-convexity weighs out the closures the rest of the
+   graph contradicts, closures still beyond `reject_chi2` are dropped, and Levenberg–Marquardt
+   polishes the rest (`posegraph`).
 4. **Map and poses.** Every node's scan is folded into one map at its optimised pose; every scan
    gets its last node's optimised pose composed with the odometry since, and (with
    `refine_scans`) one match against that map pulled toward that pose.
@@ -36,7 +40,7 @@ from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Pose2D
 from mazebot.slam.beams import Beams, prepare
 from mazebot.slam.config import FilterConfig
-from mazebot.slam.correlative import search
+from mazebot.slam.correlative import polish, search
 from mazebot.slam.filter import _compose, matcher_prm, matcher_steps, motion_sigma
 from mazebot.slam.graph_config import GraphConfig
 from mazebot.slam.log import RecordedLog, odometry_at
@@ -122,7 +126,7 @@ class _Closer:
         qx, qy = _loop_points(beams, self.mount, g.loop_beams)
         if len(qx) < 10:
             return 0
-        added = 0
+        cands = []
         for sm in self.finished:
             if sm.nodes[-1] > node - g.loop_min_gap_nodes:
                 continue
@@ -131,12 +135,18 @@ class _Closer:
             recent = max(self.tied.get(sm.index + d, -(10**9)) for d in (-2, -1, 0, 1, 2))
             ref = node if node - recent <= g.loop_recent_nodes else sm.nodes[-1]
             grow = g.loop_window_growth * (self.path_m[node] - self.path_m[ref])
+            if grow > 0.0 and node % g.loop_wide_every_nodes != 0:
+                continue  # wide searches are costly: only from every few nodes
             win_m = min(g.loop_window_m + grow, g.loop_window_max_m)
             win_rad = min(g.loop_window_rad + 0.1 * grow, g.loop_window_max_rad)
             ga = self.graph.estimate(sm.anchor)
             centre = _comp1(ga, np.array([*sm.centre_in_anchor, 0.0]))
-            if np.hypot(*(centre[:2] - est[:2])) > g.loop_search_radius_m + win_m:
-                continue
+            dist = float(np.hypot(*(centre[:2] - est[:2])))
+            if dist <= g.loop_search_radius_m + win_m:
+                cands.append((dist, sm.index, win_m, win_rad, ga, sm))
+        added = 0
+        nearest = sorted(cands, key=lambda c: c[:2])[: g.loop_max_candidates]
+        for _d, _i, win_m, win_rad, ga, sm in nearest:
             # the node's estimate in the submap's (local) frame
             start = _comp1(sm.anchor_local, _rel1(ga, est))
             pose, score = search(
@@ -146,6 +156,8 @@ class _Closer:
             )  # fmt: skip
             if score < 0:
                 continue
+            pose, _s = polish(sm.field, sm.field_origin[0], sm.field_origin[1], self.res, pose,
+                              qx, qy, 0.5 * self.res, 0.5 * g.loop_angle_step_rad, 4)  # fmt: skip
             self.graph.add_closure(sm.anchor, node, _rel1(sm.anchor_local, pose), score)
             self.tied[sm.index] = node
             added += 1

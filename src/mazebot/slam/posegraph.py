@@ -4,9 +4,12 @@ Node 0 is held at its first estimate by a tight prior (the map frame). `add_node
 later node to its predecessor by the front end's scan-matched motion (Gaussian);
 `add_closure` ties two nodes by a measured relative pose under the robust loss (Cauchy or
 Huber, scale in σ of the closure), so one wrong closure pulls with a bounded force instead of
-bending the map. `update` folds new nodes and edges in incrementally (iSAM2); `finish` runs a
-batch Levenberg–Marquardt from there, drops closures whose whitened squared error still
-exceeds `reject_chi2` (the false-closure check) and optimises again without them.
+bending the map. `update` folds new nodes and edges in incrementally (iSAM2, a few extra
+iterations after a closure); `finish` is the false-closure check: graduated non-convexity
+(GTSAM's GNC, chain and prior known inliers, closures Gaussian under its truncated quadratic
+at `reject_chi2`) decides which closures the rest of the graph contradicts, closures still
+beyond `reject_chi2` after a Levenberg–Marquardt pass are dropped too, and a final
+Levenberg–Marquardt optimises the graph without them.
 
 Pure: no I/O, no clock; poses are numpy (x_m, y_m, yaw_rad).
 """
