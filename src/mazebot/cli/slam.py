@@ -115,7 +115,6 @@ def slam_cmd(
     from mazebot.config import load_config, with_overrides
     from mazebot.msgs import Pose2D
     from mazebot.record.mapfile import write_map
-    from mazebot.slam.graph_offline import run_log_graph
     from mazebot.slam.offline import run_log
     from mazebot.slam.relations import load_relations, relation_error
 
@@ -164,6 +163,8 @@ def slam_cmd(
 
         rng = np.random.default_rng(seed)
         if use_graph:
+            from mazebot.slam.graph_offline import run_log_graph  # GTSAM only when asked for
+
             result = run_log_graph(log, slam_cfg, cfg.slam.graph, rng, mount, progress=tick_graph)
         else:
             result = run_log(log, slam_cfg, rng, mount, progress=tick)
