@@ -21,6 +21,8 @@ import math
 import numba as nb
 import numpy as np
 
+from mazebot.slam.matcher import neighbour
+
 
 def likelihood_field(occupied: np.ndarray, res_m: float, sigma_m: float) -> np.ndarray:
     """uint8 field of an occupied mask (rows = y): 255 · exp(−d² / 2σ²), d to the nearest
@@ -201,19 +203,7 @@ def polish(field, origin_x, origin_y, res, pose, qx, qy, step_m, step_rad, level
     while lv < levels:
         moved = False
         for m in range(6):
-            cx, cy, ca = x, y, a
-            if m == 0:
-                cx += ls
-            elif m == 1:
-                cx -= ls
-            elif m == 2:
-                cy += ls
-            elif m == 3:
-                cy -= ls
-            elif m == 4:
-                ca += rs
-            else:
-                ca -= rs
+            cx, cy, ca = neighbour(m, x, y, a, ls, rs)
             sc = _bilinear_sum(field, origin_x, origin_y, res, cx, cy, ca, qx, qy)
             if sc > best:
                 best, x, y, a = sc, cx, cy, ca

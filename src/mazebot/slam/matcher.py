@@ -130,6 +130,22 @@ def evaluate(
 
 
 @nb.njit(cache=True, inline="always")
+def neighbour(m, x, y, a, ls, asz):  # pragma: no cover - numba
+    """The m-th (0–5) of a hill climber's six moves from (x, y, a): ±ls in x, y, ±asz in yaw."""
+    if m == 0:
+        return x + ls, y, a
+    if m == 1:
+        return x - ls, y, a
+    if m == 2:
+        return x, y + ls, a
+    if m == 3:
+        return x, y - ls, a
+    if m == 4:
+        return x, y, a + asz
+    return x, y, a - asz
+
+
+@nb.njit(cache=True, inline="always")
 def _penalty(x, y, a, prior, isig):  # pragma: no cover - numba
     ex = (x - prior[0]) * isig[0]
     ey = (y - prior[1]) * isig[1]
@@ -184,19 +200,7 @@ def _climb(
         bs = best
         bx_, by_, ba_ = x, y, a
         for m in range(6):
-            cx, cy, ca = x, y, a
-            if m == 0:
-                cx += ls
-            elif m == 1:
-                cx -= ls
-            elif m == 2:
-                cy += ls
-            elif m == 3:
-                cy -= ls
-            elif m == 4:
-                ca += asz
-            else:
-                ca -= asz
+            cx, cy, ca = neighbour(m, x, y, a, ls, asz)
             if (
                 abs(cx - prior[0]) > bound[0]
                 or abs(cy - prior[1]) > bound[1]
