@@ -8,7 +8,6 @@ import os
 import socket
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -136,7 +135,7 @@ def test_ros_nodes_without_a_master_give_up(tmp_path: Path, node: str) -> None:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     uri = f"http://127.0.0.1:{port}"
-    t0 = time.monotonic()
-    p = mazebot("ros", node, cwd=tmp_path, env={"ROS_MASTER_URI": uri}, timeout=60)
+    # rospy alone would retry forever: the timeout is the hang check (start-up on a loaded
+    # machine takes tens of seconds; the 5 s wait itself is timed in tests/ros/test_env.py)
+    p = mazebot("ros", node, cwd=tmp_path, env={"ROS_MASTER_URI": uri}, timeout=150)
     assert_one_line_error(p, f"ROS_MASTER_URI={uri}", "roscore")
-    assert time.monotonic() - t0 < 40  # gives up after ~5 s (plus start-up on a loaded machine)
