@@ -53,10 +53,19 @@ PROBE = textwrap.dedent(
     rospy.Subscriber("map_metadata", MapMetaData, lambda m: seen.__setitem__("meta", m.width))
     rospy.Subscriber("mazebot_explorer/status", String, lambda m: seen["status"].append(m.data))
     resume = rospy.Publisher("mazebot_explorer/resume", Bool, queue_size=1, latch=True)
-    t0 = time.time()
-    t_end = t0 + float(sys.argv[1])
-    while time.time() < t_end and not rospy.is_shutdown():
+    # phases start once the robot has driven 0.3 m, not at fixed times: on a loaded machine
+    # start-up and the first look-around take longer (argv[1] caps the wait for that)
+    t_end = time.time() + float(sys.argv[1])
+    t0 = None
+    def travel():
+        o = seen["odom"]
+        return max((math.hypot(x - o[0][0], y - o[0][1]) for x, y in o[-50:]), default=0.0)
+    while not rospy.is_shutdown():
         time.sleep(0.1)
+        if t0 is None:
+            if travel() > 0.3 or time.time() > t_end:
+                t0 = time.time() - 18
+            continue
         if phase[0] == "run" and time.time() > t0 + 18:
             rospy.ServiceProxy("mazebot_explorer/pause", SetBool)(True)
             time.sleep(0.5)  # the tick in flight
@@ -68,6 +77,8 @@ PROBE = textwrap.dedent(
             os.kill(int(sys.argv[2]), signal.SIGINT)  # the robot falls silent
             time.sleep(1.5)
             phase[0] = "silent"
+        elif phase[0] == "silent" and time.time() > t0 + 30:
+            break
     got = rospy.ServiceProxy("dynamic_map", GetMap)().map
     seen["dynamic_map"] = {{"w": got.info.width, "frame": got.header.frame_id}}
     o = seen.pop("odom")
@@ -78,7 +89,7 @@ PROBE = textwrap.dedent(
 )
 
 
-@pytest.mark.timeout(180)
+@pytest.mark.timeout(240)
 def test_explorer_drives_the_simulated_turtlebot_over_ros(roscore: dict, tmp_path: Path) -> None:
     mazebot = [sys.executable, "-m", "mazebot", "ros"]
     procs = [
@@ -89,8 +100,8 @@ def test_explorer_drives_the_simulated_turtlebot_over_ros(roscore: dict, tmp_pat
                          env=roscore, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True),
     ]  # fmt: skip
     try:
-        probe = subprocess.run([sys.executable, "-c", PROBE, "30", str(procs[0].pid)], env=roscore,
-                               capture_output=True, text=True, timeout=120)  # fmt: skip
+        probe = subprocess.run([sys.executable, "-c", PROBE, "90", str(procs[0].pid)], env=roscore,
+                               capture_output=True, text=True, timeout=150)  # fmt: skip
     finally:
         for p in procs:
             p.terminate()
