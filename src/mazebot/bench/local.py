@@ -2,7 +2,10 @@
 
 Workers are spawned (not forked) with `NUMBA_NUM_THREADS=1` in their environment, so N
 workers use N cores and never fight over them; they ignore SIGINT (the driver owns Ctrl-C and
-ends them) and, on Linux, die with the driver even when it is SIGKILLed. Rows are yielded as runs finish. A worker that dies (a crash, the OOM killer)
+ends them) and, on Linux, die with the driver even when it is SIGKILLed. Each worker leads its
+own session: where the kernel shares CPU time between sessions (autogroup), N workers get N
+shares on a busy machine instead of one shared between them, as Ray's workers (in the head's
+session) do. Rows are yielded as runs finish. A worker that dies (a crash, the OOM killer)
 breaks the pool: it is rebuilt and the runs in flight are tried again; a run that was in flight
 at `MAX_ATTEMPTS` breaks is recorded as failed.
 """
@@ -34,6 +37,7 @@ def _init_worker() -> None:
         libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
         if os.getppid() == 1:  # the driver died before prctl took effect
             os._exit(1)
+        os.setsid()  # its own session: the kernel shares CPU between sessions (autogroup)
 
 
 def default_jobs() -> int:
