@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from mazebot.angles import wrap_angle
+
 
 @dataclass(frozen=True, slots=True)
 class Pose2D:
@@ -40,11 +42,6 @@ class Pose2D:
     def relative_to(self, base: Pose2D) -> Pose2D:
         """base⁻¹ ⊕ self: this pose seen from `base`."""
         return base.inverse().compose(self)
-
-
-def wrap_angle(a_rad: float) -> float:
-    """Wrap an angle to [-π, π)."""
-    return (a_rad + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @dataclass(frozen=True, slots=True)

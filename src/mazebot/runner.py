@@ -1,5 +1,9 @@
 """The run loop: simulator → mapper → strategy → safety governor → simulator, one tick at a time.
 
+The loop only steps and records (a trajectory row per tick in `eval.run_record`'s named
+columns, the 1 s series, the counts); the end-of-run measures are `eval.run_record.run_measures`
+of that record.
+
 `Episode` is the pure, steppable loop (robot time only; Gymnasium-like `step()`); `run_episode`
 drives it to the end, feeds every telemetry `Frame` to the sinks, and measures wall time (the
 one place a clock is read, for reporting and optional real-time pacing). A KeyboardInterrupt
@@ -31,7 +35,7 @@ from mazebot.brain import Brain, seed_streams
 from mazebot.config import MazebotConfig, with_overrides
 from mazebot.eval.measures import map_measures
 from mazebot.eval.recovery import recovery_delays
-from mazebot.eval.trajectory import ate_rmse, stuck_spans, t_reach
+from mazebot.eval.run_record import TRAJECTORY_COLUMNS, col, run_measures
 from mazebot.eval.truth import GroundTruth
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import BumperEvent, Pose2D, Twist
@@ -41,14 +45,6 @@ from mazebot.sim.faults import schedule_for
 from mazebot.sim.simulator import SimStep, Simulator
 from mazebot.telemetry import Frame, FrameSink
 from mazebot.world.model import World
-
-TRAJECTORY_COLUMNS = (
-    "t_s",
-    "true_x_m", "true_y_m", "true_yaw_rad",  # world frame
-    "odom_x_m", "odom_y_m", "odom_yaw_rad",  # odom frame (= start pose)
-    "est_x_m", "est_y_m", "est_yaw_rad",  # map frame (= start pose)
-    "cmd_v_mps", "cmd_w_radps", "actual_v_mps", "actual_w_radps",
-)  # fmt: skip
 
 
 @dataclass(frozen=True, slots=True)
@@ -241,28 +237,16 @@ class Episode:
         grid = self.mapper.grid()
         self._record_series(self.t_s, grid)
         traj = np.array(self.rows, dtype=np.float64).reshape(-1, len(TRAJECTORY_COLUMNS))
-        final = map_measures(self.truth, grid)
-        true_map = np.array(
-            [Pose2D(r[1], r[2], r[3]).relative_to(self.start) for r in self.rows[::1]],
+        measures = run_measures(
+            traj,
+            self.start,
+            self.series,
+            map_measures(self.truth, grid),
+            self.collisions,
+            self.violations,
+            self.max_penetration_m,
         )
-        true_xy = np.array([[p.x_m, p.y_m] for p in true_map]).reshape(-1, 2)
-        longest, total = stuck_spans(traj[:, 0], traj[:, 1:3]) if len(traj) else (0.0, 0.0)
-        times = [s["t_s"] for s in self.series]
-        measures = {
-            **final.as_dict(),
-            "t95_s": t_reach(times, [s["coverage"] for s in self.series], 0.95),
-            "collisions": self.collisions,
-            "violations": self.violations,
-            "max_penetration_m": self.max_penetration_m,
-            "ate_m": ate_rmse(traj[:, 7:9], true_xy) if len(traj) else 0.0,
-            "longest_stuck_s": longest,
-            "stuck_s": total,
-            "maps_lost": len(self.brain.maps_lost),
-            **self._fault_measures(traj),
-            "distance_m": float(np.sum(np.hypot(np.diff(traj[:, 1]), np.diff(traj[:, 2]))))
-            if len(traj) > 1
-            else 0.0,
-        }
+        measures.update(maps_lost=len(self.brain.maps_lost), **self._fault_measures(traj))
         return RunResult(
             spec=self.spec,
             measures=measures,
@@ -280,7 +264,11 @@ class Episode:
         if self.faults is None or len(traj) == 0:
             return {"faults_injected": 0, "fault_recoveries": 0, "fault_recovery_max_s": None}
         rec = recovery_delays(
-            self.faults.schedule.as_list(), traj[:, 0], traj[:, 12], traj[:, 13], self.t_s
+            self.faults.schedule.as_list(),
+            traj[:, col("t_s")],
+            traj[:, col("actual_v_mps")],
+            traj[:, col("actual_w_radps")],
+            self.t_s,
         )
         return {
             "faults_injected": sum(1 for n in self.faults.log if n["phase"] == "start"),

@@ -44,8 +44,6 @@ from mazebot.safety_config import SafetyConfig
 from mazebot.scan_memory import ScanMemory
 from mazebot.sections import ContestConfig, LaserConfig, RobotConfig, SimConfig
 
-STATES = ("ok", "limited", "bumper", "stale_scan", "nan_scan", "odom_jump", "time_limit")
-
 
 @dataclass(frozen=True, slots=True)
 class GovernorSections:
@@ -157,7 +155,6 @@ class Governor:
         self._jump_until_s = -math.inf
         self._last_scan_arrival_s: float | None = None
         self._nan_since_s: float | None = None
-        self._last_cmd = Twist()
         self._memory = ScanMemory(self.config.safety.memory_s)
 
     _ahead_m: tuple[float, ...] = (0.0,)
@@ -185,7 +182,6 @@ class Governor:
         return (v0 * v0 - near * near) / (2.0 * c.robot.accel_linear_mps2)
 
     def _stop(self, state: str, reason: str, tele: dict[str, Any]) -> GovernorOutput:
-        self._last_cmd = Twist()
         tele.update(cap_mps=0.0, state=state, reason=reason)
         return GovernorOutput(Twist(), state, reason, tele)
 
@@ -293,7 +289,6 @@ class Governor:
             state, reason = "bumper", f"bumper pressed ({', '.join(names)}): no forward motion"
 
         out = Twist(v, w)
-        self._last_cmd = out
         tele.update(cap_mps=cap, state=state, reason=reason)
         return GovernorOutput(out, state, reason, tele)
 

@@ -18,6 +18,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from mazebot.angles import wrap_positive
 from mazebot.explore.base import Observation, Status, StrategyOutput
 from mazebot.explore.config import GridConfig
 from mazebot.explore.grid_maneuvers import (
@@ -77,7 +78,6 @@ class GridExplorer:
         self.stuck_events = 0
         # 360° scans
         self.scanning = False
-        self.scan_start_dir = 0
         self.scan_last_dir = 0
         self.scan_turned_rad = 0.0
         self.scan_open = [False] * 8
@@ -91,7 +91,7 @@ class GridExplorer:
         c = self.cfg
         pose = obs.odom.pose if c.pose_source == "odom" else obs.pose
         self.pos_x, self.pos_y = pose.x_m, pose.y_m
-        self.yaw = pose.yaw_rad % (2.0 * math.pi)
+        self.yaw = wrap_positive(pose.yaw_rad)
         dyaw = 0.0
         if self.prev_yaw is not None:
             dyaw = abs(math.remainder(self.yaw - self.prev_yaw, 2.0 * math.pi))
@@ -143,7 +143,7 @@ class GridExplorer:
                 self.scanning = True
                 self.scan_locations.append((self.pos_x, self.pos_y))
                 self.last_scan_s = self.now_s
-                self.scan_start_dir = self.scan_last_dir = self.grid_dir
+                self.scan_last_dir = self.grid_dir
                 self.scan_turned_rad = 0.0
                 self.scan_open = [False] * 8
                 self.last_event = "360° scan started"

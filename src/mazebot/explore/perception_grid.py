@@ -18,6 +18,8 @@ import math
 
 import numpy as np
 
+from mazebot.angles import wrap_positive
+
 UNEXPLORED = -1
 BLOCKED = -2
 
@@ -36,7 +38,7 @@ OFFSETS: tuple[tuple[int, int], ...] = (
 
 def grid_direction(yaw_rad: float) -> int:
     """The report's get_grid_direction: the 45° sector of a yaw, 0 centred on +x."""
-    a = yaw_rad % (2.0 * math.pi)
+    a = wrap_positive(yaw_rad)
     return int(math.floor((a + math.pi / 8.0) / (math.pi / 4.0))) % 8
 
 

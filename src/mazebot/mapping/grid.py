@@ -63,18 +63,3 @@ class OccupancyGrid:
         if 0 <= r < self.height and 0 <= c < self.width:
             return int(self.data[r, c])
         return UNKNOWN
-
-
-def from_log_odds(
-    log_odds: np.ndarray,
-    resolution_m: float,
-    origin_x_m: float,
-    origin_y_m: float,
-    occ_threshold: float = 0.85,
-    free_threshold: float = -0.85,
-) -> OccupancyGrid:
-    """Threshold a log-odds array into an OccupancyGrid (cells never observed stay unknown)."""
-    data = np.full(log_odds.shape, UNKNOWN, dtype=np.int8)
-    data[log_odds > occ_threshold] = OCCUPIED
-    data[log_odds < free_threshold] = FREE
-    return OccupancyGrid(resolution_m, origin_x_m, origin_y_m, data)

@@ -19,8 +19,9 @@ import numpy as np
 from mazebot import __version__
 from mazebot.atomic import atomic_write_text
 from mazebot.config import dump_config
+from mazebot.eval.run_record import TRAJECTORY_COLUMNS
 from mazebot.record.mapfile import write_map
-from mazebot.runner import TRAJECTORY_COLUMNS, RunResult
+from mazebot.runner import RunResult
 
 RUN_FILES = ("map.pgm", "map.yaml", "world.yaml", "run.json", "trajectory.csv", "summary.png")
 

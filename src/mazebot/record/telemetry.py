@@ -25,15 +25,11 @@ from pathlib import Path
 from typing import Any, TextIO
 
 import numpy as np
+import orjson
 
 from mazebot.mapping.grid import UNKNOWN, OccupancyGrid
 from mazebot.msgs import LaserScan, Pose2D, Twist
 from mazebot.telemetry import Frame
-
-try:  # optional: 5-6x faster serialisation, same output (strict JSON, NaN -> null)
-    import orjson as _orjson
-except ImportError:  # pragma: no cover - the standard library does the same, slower
-    _orjson = None
 
 FORMAT = "mazebot-telemetry"
 FORMAT_VERSION = 1
@@ -82,20 +78,14 @@ def _dumps_std(record: dict[str, Any]) -> str:
         )
 
 
-if _orjson is not None:
-    _OPTIONS = _orjson.OPT_SERIALIZE_NUMPY | _orjson.OPT_NON_STR_KEYS
+_OPTIONS = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_NON_STR_KEYS
 
-    def dumps(record: dict[str, Any]) -> str:
-        """Compact strict JSON for one record (no NaN/Infinity: those become null)."""
-        try:
-            return _orjson.dumps(record, default=_default, option=_OPTIONS).decode("utf-8")
-        except (TypeError, _orjson.JSONEncodeError):  # e.g. an int beyond 64 bits
-            return _dumps_std(record)
 
-else:
-
-    def dumps(record: dict[str, Any]) -> str:
-        """Compact strict JSON for one record (no NaN/Infinity: those become null)."""
+def dumps(record: dict[str, Any]) -> str:
+    """Compact strict JSON for one record (no NaN/Infinity: those become null)."""
+    try:
+        return orjson.dumps(record, default=_default, option=_OPTIONS).decode("utf-8")
+    except (TypeError, orjson.JSONEncodeError):  # e.g. an int beyond 64 bits
         return _dumps_std(record)
 
 
@@ -197,7 +187,6 @@ class FrameEncoder:
         self.bumps = 0
         self.violation_ticks: int | None = None
         self._prev_bumpers = (False, False, False)
-        self._big: dict[str, tuple[Any, str]] = {}  # key -> (the list last seen, its JSON)
 
     def observe(self, frame: Frame) -> None:
         b = frame.bumpers
@@ -251,40 +240,8 @@ class FrameEncoder:
         include_scan: bool,
         bumpers: tuple[bool, bool, bool] | None = None,
     ) -> str:
-        """`dumps(encode(...))`, faster: the JSON of a large list in `strategy_state` (the
-        perception grid, a frontier list) is reused while the strategy sends an equal list."""
-        rec = self.encode(frame, include_scan=include_scan, bumpers=bumpers)
-        if _orjson is not None:
-            return dumps(rec)  # fast enough as it is
-        state = frame.strategy_state
-        spliced: list[tuple[str, str]] = []
-        if state:
-            slim: dict[str, Any] | None = None
-            for key, value in state.items():
-                if not (isinstance(value, list) and len(value) >= _SPLICE_MIN_ITEMS):
-                    continue
-                cached = self._big.get(key)
-                if cached is None or cached[0] is value or cached[0] != value:
-                    try:
-                        text = dumps_value(value)
-                    except (TypeError, ValueError):
-                        continue
-                    cached = (value, text)
-                    self._big[key] = cached
-                if slim is None:
-                    slim = dict(state)
-                mark = f"\x00mazebot-splice-{len(spliced)}\x00"
-                slim[key] = mark
-                spliced.append((json.dumps(mark), cached[1]))
-            if slim is not None:
-                rec["strategy_state"] = slim
-        text = dumps(rec)
-        for mark, fragment in spliced:
-            text = text.replace(mark, fragment, 1)
-        return text
-
-
-_SPLICE_MIN_ITEMS = 8
+        """`dumps(encode(...))`: one frame's line."""
+        return dumps(self.encode(frame, include_scan=include_scan, bumpers=bumpers))
 
 
 def dumps_value(value: Any) -> str:

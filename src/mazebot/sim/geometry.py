@@ -41,12 +41,12 @@ class WorldGeometry:
     def distance(self, x_m: float, y_m: float) -> float:
         """Signed distance from a point to the nearest surface (negative inside)."""
         return float(
-            _point_distance(x_m, y_m, self.width_m, self.height_m, self.boxes, self.cylinders)
+            point_distance(x_m, y_m, self.width_m, self.height_m, self.boxes, self.cylinders)
         )
 
     def nearest(self, x_m: float, y_m: float) -> tuple[float, float]:
         """(signed distance, world bearing towards the nearest surface point)."""
-        d, b = _point_nearest(x_m, y_m, self.width_m, self.height_m, self.boxes, self.cylinders)
+        d, b = point_nearest(x_m, y_m, self.width_m, self.height_m, self.boxes, self.cylinders)
         return float(d), float(b)
 
     def cast(
@@ -75,7 +75,7 @@ def _box_sd(px: float, py: float, b: np.ndarray) -> float:
 
 
 @numba.njit(cache=True)
-def _point_distance(px, py, w, h, boxes, cyls):  # pragma: no cover - compiled
+def point_distance(px, py, w, h, boxes, cyls):  # pragma: no cover - compiled
     d = min(min(px, w - px), min(py, h - py))
     for i in range(boxes.shape[0]):
         d = min(d, _box_sd(px, py, boxes[i]))
@@ -85,13 +85,13 @@ def _point_distance(px, py, w, h, boxes, cyls):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def _point_nearest(px, py, w, h, boxes, cyls):  # pragma: no cover - compiled
+def point_nearest(px, py, w, h, boxes, cyls):  # pragma: no cover - compiled
     eps = 1e-5
-    d0 = _point_distance(px, py, w, h, boxes, cyls)
-    gx = _point_distance(px + eps, py, w, h, boxes, cyls) - _point_distance(
+    d0 = point_distance(px, py, w, h, boxes, cyls)
+    gx = point_distance(px + eps, py, w, h, boxes, cyls) - point_distance(
         px - eps, py, w, h, boxes, cyls
     )
-    gy = _point_distance(px, py + eps, w, h, boxes, cyls) - _point_distance(
+    gy = point_distance(px, py + eps, w, h, boxes, cyls) - point_distance(
         px, py - eps, w, h, boxes, cyls
     )
     return d0, math.atan2(-gy, -gx)

@@ -11,9 +11,11 @@ from the caller's generator, so the compiled kernel stays deterministic.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba
 
+from mazebot.angles import wrap_angle_nb
 from mazebot.sections import OdometryConfig
 
 
@@ -40,9 +42,19 @@ def odometry_increment(
     gyro = true_dyaw_rad + drift_radps * dt_s + z_gyro * gyro_noise_radps * math.sqrt(dt_s)
     mid = oyaw + 0.5 * gyro
     yaw = oyaw + gyro
-    yaw = (yaw + math.pi) % (2.0 * math.pi) - math.pi
+    yaw = wrap_angle_nb(yaw)
     return ox + ds * math.cos(mid), oy + ds * math.sin(mid), yaw
 
 
-def odometry_params(c: OdometryConfig) -> tuple[float, float, float]:
-    return c.encoder_noise_frac, c.gyro_drift_radps, c.gyro_noise_radps
+class OdometryNoise(NamedTuple):
+    """The odometry section as the compiled kernels take it (floats)."""
+
+    encoder_noise_frac: float
+    gyro_drift_radps: float
+    gyro_noise_radps: float
+
+
+def odometry_noise(c: OdometryConfig) -> OdometryNoise:
+    return OdometryNoise(
+        float(c.encoder_noise_frac), float(c.gyro_drift_radps), float(c.gyro_noise_radps)
+    )

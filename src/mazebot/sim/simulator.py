@@ -26,8 +26,22 @@ from mazebot.msgs import BumperEvent, LaserScan, Odometry, Pose2D, Twist, wrap_a
 from mazebot.sections import ContestConfig, LaserConfig, OdometryConfig, RobotConfig, SimConfig
 from mazebot.sim.geometry import WorldGeometry
 from mazebot.sim.laser import Laser
-from mazebot.sim.odometry import odometry_params
-from mazebot.sim.physics import advance
+from mazebot.sim.odometry import odometry_noise
+from mazebot.sim.physics import (
+    S_OX,
+    S_OY,
+    S_OYAW,
+    S_V,
+    S_W,
+    S_X,
+    S_Y,
+    S_YAW,
+    STATE_SIZE,
+    BaseParams,
+    advance,
+    base_params,
+    speed_rule,
+)
 from mazebot.world.model import World
 
 CONTACT_TOLERANCE_M = 2e-3
@@ -88,6 +102,9 @@ class Simulator:
         self.rng = rng
         self.geometry = WorldGeometry.from_world(world)
         self.laser = Laser(config.laser, self.geometry)
+        self._base = base_params(config.robot, config.odometry)
+        self._rule = speed_rule(config.contest)
+        self._noise = odometry_noise(config.odometry)
         self.reset()
 
     # -- Gymnasium-style API -------------------------------------------------------------
@@ -102,13 +119,19 @@ class Simulator:
         self.bumpers = (False, False, False)
         self.next_scan_t_s = 0.0
         self.odometry_pose = Pose2D()
-        self._state = np.zeros(8)
+        self._state = np.zeros(STATE_SIZE)
         self._tick = 0
         self.right_wheel_scale = self.config.odometry.right_wheel_scale
         d = self.geometry.distance(self.pose.x_m, self.pose.y_m)
         return self._observe(
             (), self.pose, Twist(), False, d - self.config.robot.radius_m, 0.0, False, 0.0
         )
+
+    def _base_now(self) -> BaseParams:
+        """The base's bundle with the current right-wheel scale (a fault may change it)."""
+        if self._base.right_wheel_scale != self.right_wheel_scale:
+            self._base = self._base._replace(right_wheel_scale=float(self.right_wheel_scale))
+        return self._base
 
     @property
     def tick(self) -> int:
@@ -117,7 +140,7 @@ class Simulator:
 
     def step(self, cmd: Twist | None) -> SimStep:
         """Act for one tick. `cmd=None` means no command arrived (the base times out)."""
-        cfg, rob, c = self.config, self.config.robot, self.config.contest
+        cfg, rob = self.config, self.config.robot
         if cmd is not None:
             self.cmd, self.last_cmd_t_s = cmd, self.t_s
         fresh = self.t_s - self.last_cmd_t_s < rob.cmd_timeout_s - 1e-9
@@ -126,23 +149,19 @@ class Simulator:
         n = cfg.sim.substeps
         start = self.pose
         st = self._state
-        st[:3] = (start.x_m, start.y_m, start.yaw_rad)
-        st[3], st[4] = self.v_mps, self.w_radps
+        st[S_X], st[S_Y], st[S_YAW] = start.x_m, start.y_m, start.yaw_rad
+        st[S_V], st[S_W] = self.v_mps, self.w_radps
         o = self.odometry_pose
-        st[5:8] = (o.x_m, o.y_m, o.yaw_rad)
+        st[S_OX], st[S_OY], st[S_OYAW] = o.x_m, o.y_m, o.yaw_rad
         z = self.rng.standard_normal(3 * n)
         g = self.geometry
         min_edge, max_speed, depth, bearing, contact, violation = advance(
-            st, target_v, target_w, n, cfg.sim.dt_s / n,
-            rob.accel_linear_mps2, rob.accel_angular_radps2, rob.wheel_separation_m,
-            self.right_wheel_scale, rob.radius_m,
-            c.near_distance_m, c.near_speed_mps, c.max_speed_mps,
-            *odometry_params(cfg.odometry), z,
+            st, target_v, target_w, n, cfg.sim.dt_s / n, self._base_now(), self._rule, self._noise, z,
             g.width_m, g.height_m, g.boxes, g.cylinders, CONTACT_TOLERANCE_M,
         )  # fmt: skip
-        self.pose = Pose2D(float(st[0]), float(st[1]), float(st[2]))
-        self.v_mps, self.w_radps = float(st[3]), float(st[4])
-        self.odometry_pose = Pose2D(float(st[5]), float(st[6]), float(st[7]))
+        self.pose = Pose2D(float(st[S_X]), float(st[S_Y]), float(st[S_YAW]))
+        self.v_mps, self.w_radps = float(st[S_V]), float(st[S_W])
+        self.odometry_pose = Pose2D(float(st[S_OX]), float(st[S_OY]), float(st[S_OYAW]))
         self.t_s = round(self.t_s + cfg.sim.dt_s, 9)
         self._tick += 1
         events = self._update_bumpers(bool(contact), bearing - self.pose.yaw_rad)

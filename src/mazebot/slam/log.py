@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from mazebot.angles import wrap_angle
 from mazebot.msgs import LaserScan, Pose2D
 
 
@@ -51,7 +52,7 @@ def odometry_at(log: RecordedLog, stamps_s: np.ndarray) -> OdometryLookup:
     x = np.interp(q, t, log.odom_xyyaw[:, 0])
     y = np.interp(q, t, log.odom_xyyaw[:, 1])
     a = np.interp(q, t, yaw)
-    a = (a + np.pi) % (2 * np.pi) - np.pi
+    a = wrap_angle(a)
     idx = np.searchsorted(t, q)
     lo = t[np.clip(idx - 1, 0, n - 1)]
     hi = t[np.clip(idx, 0, n - 1)]

@@ -22,7 +22,7 @@ import math
 import numba as nb
 import numpy as np
 
-from mazebot.slam.tilemap import writable_tile
+from mazebot.slam.tilemap import HITS, SUMX, SUMY, VISITS, writable_tile
 
 SAMPLE_TILE_FRACTION = 0.5  # spacing of the points of step 1 along a ray, tiles
 
@@ -92,11 +92,11 @@ def _walk(
                 t = tables[p, ty, tx]
                 iy = y - (ty << shift)
                 ix = x - (tx << shift)
-                cells[t, iy, ix, 0] += 1.0
+                cells[t, iy, ix, VISITS] += 1.0
                 if last and hit:
-                    cells[t, iy, ix, 1] += 1.0
-                    cells[t, iy, ix, 2] += ex - (origin + (x + 0.5) * res)
-                    cells[t, iy, ix, 3] += ey - (origin + (y + 0.5) * res)
+                    cells[t, iy, ix, HITS] += 1.0
+                    cells[t, iy, ix, SUMX] += ex - (origin + (x + 0.5) * res)
+                    cells[t, iy, ix, SUMY] += ey - (origin + (y + 0.5) * res)
         if last:
             break
         e2 = 2 * err

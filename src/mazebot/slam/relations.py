@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mazebot.angles import wrap_angle
 from mazebot.errors import BagError
 
 
@@ -64,10 +65,6 @@ def load_relations(path: str | Path) -> np.ndarray:
     return parse_relations(text, str(p))
 
 
-def _wrap(a: np.ndarray) -> np.ndarray:
-    return (a + np.pi) % (2 * np.pi) - np.pi
-
-
 def relation_error(
     relations: np.ndarray, stamps_s: np.ndarray, poses: np.ndarray, tolerance_s: float = 1e-3
 ) -> RelationError:
@@ -91,11 +88,11 @@ def relation_error(
     a, b, r = ps[i1[ok]], ps[i2[ok]], relations[ok]
     c, s = np.cos(a[:, 2]), np.sin(a[:, 2])
     dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
-    est = np.stack([c * dx + s * dy, -s * dx + c * dy, _wrap(b[:, 2] - a[:, 2])], axis=1)
+    est = np.stack([c * dx + s * dy, -s * dx + c * dy, wrap_angle(b[:, 2] - a[:, 2])], axis=1)
     ct, sn = np.cos(r[:, 4]), np.sin(r[:, 4])
     ex, ey = est[:, 0] - r[:, 2], est[:, 1] - r[:, 3]
     et = np.hypot(ct * ex + sn * ey, -sn * ex + ct * ey)
-    er = np.degrees(np.abs(_wrap(est[:, 2] - r[:, 4])))
+    er = np.degrees(np.abs(wrap_angle(est[:, 2] - r[:, 4])))
     if len(et) == 0:
         nan = math.nan
         return RelationError(nan, nan, nan, nan, 0, int((~ok).sum()))

@@ -168,9 +168,9 @@ def render(table, cells, tile, occ_threshold):  # pragma: no cover - numba
                 continue
             for iy in range(tile):
                 for ix in range(tile):
-                    v = cells[t, iy, ix, 0]
+                    v = cells[t, iy, ix, VISITS]
                     if v > 0:
-                        h = cells[t, iy, ix, 1]
+                        h = cells[t, iy, ix, HITS]
                         val = 100 if h / v > occ_threshold else 0
                         out[(ty - ty0) * tile + iy, (tx - tx0) * tile + ix] = val
     return out, tx0, ty0
