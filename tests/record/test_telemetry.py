@@ -12,7 +12,6 @@ import pytest
 
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.monitor.synthetic import synthetic_frames
-from mazebot.record import telemetry
 from mazebot.record.telemetry import (
     FILE_NAME,
     FORMAT,
@@ -25,18 +24,6 @@ from mazebot.record.telemetry import (
     encode_ranges,
     known_bounds,
 )
-
-
-@pytest.fixture(params=["orjson", "stdlib"])
-def backend(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
-    """Both serialisers: orjson when installed (optional), and the standard library."""
-    if request.param == "orjson":
-        pytest.importorskip("orjson")
-        assert telemetry._orjson is not None
-    else:
-        monkeypatch.setattr(telemetry, "_orjson", None)
-        monkeypatch.setattr(telemetry, "dumps", telemetry._dumps_std)
-    return str(request.param)
 
 
 def _strict(line: str) -> dict:
@@ -121,12 +108,12 @@ def test_ranges_round_trip_to_a_millimetre_with_nan_kept() -> None:
     assert np.isnan(back[[2, 4, 5]]).all()
 
 
-def test_non_finite_and_numpy_values_become_strict_json(backend: str) -> None:
+def test_non_finite_and_numpy_values_become_strict_json() -> None:
     rec = {"a": float("nan"), "b": [np.float32(1.5), np.int64(3), np.bool_(True)], "c": np.inf}
-    out = _strict(telemetry.dumps(rec))
+    out = _strict(dumps(rec))
     assert out == {"a": None, "b": [1.5, 3, True], "c": None}
     odd = {"x": np.arange(3), "y": np.zeros((2, 2))[:, 0], 5: {1, 2}, "big": 2**70}
-    assert _strict(telemetry.dumps(odd)) == {"x": [0, 1, 2], "y": [0.0, 0.0], "5": [1, 2],
+    assert _strict(dumps(odd)) == {"x": [0, 1, 2], "y": [0.0, 0.0], "5": [1, 2],
                                             "big": 2**70}  # fmt: skip
 
 
@@ -160,17 +147,17 @@ def test_recorder_cost_stays_small_per_frame(tmp_path: Path) -> None:
     assert all(not math.isnan(r["t_s"]) for r in recs if r["type"] == "frame")
 
 
-def test_encode_text_equals_the_plain_encoding_frame_by_frame(backend: str) -> None:
+def test_encode_text_equals_the_plain_encoding_frame_by_frame() -> None:
     fast, plain = FrameEncoder(), FrameEncoder()
     for f in synthetic_frames(120):  # the perception grid changes every 10 ticks
         fast.observe(f)
         plain.observe(f)
         a = _strict(fast.encode_text(f, include_scan=True))
-        b = _strict(telemetry._dumps_std(plain.encode(f, include_scan=True)))
+        b = _strict(dumps(plain.encode(f, include_scan=True)))
         assert a == b
 
 
-def test_a_list_mutated_in_place_is_not_served_stale(backend: str) -> None:
+def test_a_list_mutated_in_place_is_not_served_stale() -> None:
     frames = list(synthetic_frames(2))
     shared = [[0] * 10 for _ in range(10)]
     enc = FrameEncoder()
