@@ -247,6 +247,7 @@ class Episode:
             self.max_penetration_m,
         )
         measures.update(maps_lost=len(self.brain.maps_lost), **self._fault_measures(traj))
+        measures["distance_m"] = measures.pop("distance_m")  # last, as run.json always had it
         return RunResult(
             spec=self.spec,
             measures=measures,
