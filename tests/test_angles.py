@@ -6,7 +6,8 @@ import math
 
 import numpy as np
 
-from mazebot.angles import wrap_angle, wrap_angle_nb, wrap_positive
+from mazebot.angles import wrap_angle, wrap_positive
+from mazebot.sim.odometry import wrap_angle_nb
 
 
 def test_wrap_ranges_for_floats_arrays_and_kernels() -> None:

@@ -2,8 +2,9 @@
 
 `wrap_angle` maps to [-π, π) (every heading and heading difference in mazebot);
 `wrap_positive` to [0, 2π) (the report's yaw convention in the `grid` strategy). The same
-expressions work element-wise on numpy arrays; `wrap_angle_nb` is `wrap_angle` compiled for
-numba kernels (same source, same floating-point result).
+expressions work element-wise on numpy arrays; numba kernels use `wrap_angle` compiled
+(`mazebot.sim.odometry.wrap_angle_nb`: same source, same floating-point result), so this module
+stays free of numba and cheap to import.
 """
 
 from __future__ import annotations
@@ -11,7 +12,6 @@ from __future__ import annotations
 import math
 from typing import TypeVar
 
-import numba
 import numpy as np
 
 TWO_PI = 2.0 * math.pi
@@ -26,6 +26,3 @@ def wrap_angle(a_rad: A) -> A:
 def wrap_positive(a_rad: A) -> A:
     """Wrap an angle (a float or an array of them) to [0, 2π)."""
     return a_rad % TWO_PI
-
-
-wrap_angle_nb = numba.njit(cache=True)(wrap_angle)

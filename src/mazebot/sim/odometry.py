@@ -15,8 +15,11 @@ from typing import NamedTuple
 
 import numba
 
-from mazebot.angles import wrap_angle_nb
+from mazebot.angles import wrap_angle
 from mazebot.sections import OdometryConfig
+
+# `mazebot.angles.wrap_angle` compiled for the kernels (one source for every wrap).
+wrap_angle_nb = numba.njit(cache=True)(wrap_angle)
 
 
 @numba.njit(cache=True)

@@ -16,10 +16,9 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from mazebot.angles import wrap_angle_nb
 from mazebot.sections import ContestConfig, OdometryConfig, RobotConfig
 from mazebot.sim.geometry import point_distance, point_nearest
-from mazebot.sim.odometry import OdometryNoise, odometry_increment
+from mazebot.sim.odometry import OdometryNoise, odometry_increment, wrap_angle_nb
 
 # The state vector `advance` updates in place: true pose, velocities, odometry pose.
 S_X, S_Y, S_YAW, S_V, S_W, S_OX, S_OY, S_OYAW = range(8)
