@@ -159,7 +159,7 @@ def test_a_client_that_never_reads_does_not_hold_the_run(live: LiveServer) -> No
         # the stalled client took what the socket buffers hold, then next to nothing (the
         # kernel may still grow a buffer by a few frames: 9 of 200 seen) ...
         assert after["sent"] - before["sent"] < chunk // 4
-        assert after["sent"] + after["dropped"] < seen
+        assert after["dropped"] > 0 and after["sent"] + after["dropped"] <= seen
     else:
         assert after is None  # ... or the server let go of it
     # ... while the reading client saw the run to its last frame, without waiting on it
