@@ -33,10 +33,10 @@ StrategyBuilder = Callable[[MazebotConfig, np.random.Generator], Strategy]
 MapperBuilder = Callable[[MazebotConfig, np.random.Generator], Mapper]
 
 STRATEGIES: Mapping[str, StrategyBuilder] = {
-    "nbv": lambda c, rng: NbvExplorer(c.strategies.nbv, c.laser, rng),
+    "nbv": lambda c, rng: NbvExplorer(c.strategies.nbv, c.robot, c.laser, rng),
     # the explore_lite-style reference (the default before nbv), under both names
-    "explore_lite": lambda c, rng: FrontierExplorer(c.strategies.frontier, rng),
-    "frontier": lambda c, rng: FrontierExplorer(c.strategies.frontier, rng),
+    "explore_lite": lambda c, rng: FrontierExplorer(c.strategies.frontier, c.robot, rng),
+    "frontier": lambda c, rng: FrontierExplorer(c.strategies.frontier, c.robot, rng),
     "grid": lambda c, rng: GridExplorer(c.strategies.grid, c.contest, rng),
     "wall": lambda c, rng: WallFollower(c.strategies.wall, c.robot, c.laser, rng),
     "wander": lambda c, rng: Wander(c.strategies.wander, rng),

@@ -77,12 +77,14 @@ def test_a_contact_point_the_scan_sees_through_is_forgotten(range_m: float, kept
     s = make_strategy("frontier", cfg, np.random.default_rng(0))
     press = Observation(5.0, Odometry(5.0, Pose2D()), None, False, (False, True, False), Pose2D())
     s.step(press, corridor(), 5.0)
-    assert s.bumps == [(pytest.approx(0.2), pytest.approx(0.0))]
+    # three points over the centre bumper's span, just outside the edge (obstacle_memory)
+    assert s.contacts.points()[1] == (pytest.approx(0.198), pytest.approx(0.0))
+    assert len(s.contacts) == 3
     # later, from 0.5 m behind, the centre beam reads `range_m` (a stuck bumper: 3 m)
     scan = scan_from_config(cfg.laser, 9.0, np.full(cfg.laser.beams, range_m))
     at = Pose2D(-0.5, 0.0, 0.0)
     s.step(Observation(9.0, Odometry(9.0, at), scan, True, (False,) * 3, at), corridor(), 9.0)
-    assert bool(s.bumps) == kept
+    assert bool(len(s.contacts)) == kept
 
 
 def test_explores_a_small_maze_and_says_done() -> None:

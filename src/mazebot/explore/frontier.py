@@ -35,8 +35,8 @@ from mazebot.explore.frontier_search import Frontier, SearchResult, search
 from mazebot.explore.pursuit import pursue
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Twist, wrap_angle
-
-BUMP_SEEN_THROUGH_M = 0.3  # a return this far beyond a contact point: nothing is there
+from mazebot.obstacle_memory import ContactLayer
+from mazebot.sections import RobotConfig
 
 
 @dataclass(frozen=True, slots=True)
@@ -49,8 +49,11 @@ class _Goal:
 class FrontierExplorer:
     name: ClassVar[str] = "frontier"
 
-    def __init__(self, config: FrontierConfig, rng: np.random.Generator) -> None:
+    def __init__(
+        self, config: FrontierConfig, robot: RobotConfig, rng: np.random.Generator
+    ) -> None:
         self.cfg = config
+        self.contacts = ContactLayer(robot.radius_m)  # bumps remembered as obstacles
         self.reset(rng)
 
     def reset(self, rng: np.random.Generator) -> None:
@@ -67,17 +70,17 @@ class FrontierExplorer:
         self.best_dist_m = math.inf
         self.progress_t_s = 0.0
         self.final_look_done = False
-        self.bumps: list[tuple[float, float]] = []  # contact points remembered as obstacles
+        self.contacts.reset()
         self.retries_left = self.cfg.retries
 
     # -- the state machine ---------------------------------------------------------------
     def step(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> StrategyOutput:
         c = self.cfg
-        if self.bumps and obs.scan is not None and obs.scan_is_new:
-            self._forget_bumps_seen_through(obs)
+        if obs.scan is not None and obs.scan_is_new:
+            self.contacts.forget_seen_through(obs.scan, obs.pose)
         if any(obs.bumpers) and t_s >= self.backup_until_s:
             self.backup_until_s = t_s + c.backup_s
-            self._remember_bump(obs)
+            self.contacts.add(obs.pose, obs.bumpers, t_s)
             self._fail_goal(t_s)
         if t_s < self.backup_until_s:
             return self._out(Twist(-0.1, 0.0), "bumper")
@@ -103,33 +106,6 @@ class FrontierExplorer:
             return self._out(Twist(0.0, math.copysign(c.turn_radps * 0.8, err)), "exploring")
         return self._out(self._follow(obs, t_s), "exploring")
 
-    def _remember_bump(self, obs: Observation) -> None:
-        """Mark the contact point as an obstacle (as Nav2's range/bumper costmap layers do)."""
-        p = obs.pose
-        for pressed, rel in zip(
-            obs.bumpers, (math.radians(60), 0.0, math.radians(-60)), strict=True
-        ):
-            if pressed:
-                a = p.yaw_rad + rel
-                self.bumps.append((p.x_m + 0.2 * math.cos(a), p.y_m + 0.2 * math.sin(a)))
-        self.bumps = self.bumps[-200:]
-
-    def _forget_bumps_seen_through(self, obs: Observation) -> None:
-        """Drop contact points the scan sees past by more than `BUMP_SEEN_THROUGH_M`."""
-        scan, p = obs.scan, obs.pose
-        assert scan is not None
-        b = np.asarray(self.bumps)
-        dx, dy = b[:, 0] - p.x_m, b[:, 1] - p.y_m
-        d = np.hypot(dx, dy)
-        rel = (np.arctan2(dy, dx) - p.yaw_rad + np.pi) % (2 * np.pi) - np.pi
-        i = np.round((rel - scan.angle_min) / scan.angle_increment)
-        inside = (i >= 0) & (i < len(scan.ranges))
-        r = np.full(len(b), np.nan)
-        r[inside] = np.asarray(scan.ranges)[i[inside].astype(np.int64)]
-        keep = ~(np.isfinite(r) & (r > d + BUMP_SEEN_THROUGH_M))
-        if not keep.all():
-            self.bumps = [xy for xy, k in zip(self.bumps, keep, strict=True) if k]
-
     def _look(self, obs: Observation) -> Twist | None:
         yaw = obs.pose.yaw_rad
         if self.look_last_yaw is not None:
@@ -149,7 +125,7 @@ class FrontierExplorer:
         self.blacklist = [b for b in self.blacklist if b[2] > t_s]
         res = search(grid, obs.pose, inflation_m=c.inflation_m, comfort_m=c.comfort_m,
                      wall_penalty=c.wall_penalty, unknown_ok_m=c.unknown_ok_m,
-                     min_cells=c.min_frontier_cells, extra_obstacles=tuple(self.bumps))  # fmt: skip
+                     min_cells=c.min_frontier_cells, extra_obstacles=self.contacts.points())  # fmt: skip
         self.result = res
         best, best_score = None, math.inf
         for f in res.frontiers:

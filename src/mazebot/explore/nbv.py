@@ -32,10 +32,8 @@ from mazebot.explore.config import NbvConfig
 from mazebot.explore.nbv_plan import PlanParams, View, ViewPlan, plan_views
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Observation, Twist, wrap_angle
-from mazebot.sections import LaserConfig
-
-_BUMP_ANGLES_RAD = (math.radians(60.0), 0.0, math.radians(-60.0))  # left, centre, right
-_CONTACT_M = 0.2  # contact point: this far from the centre, at the bumper's angle
+from mazebot.obstacle_memory import ContactLayer
+from mazebot.sections import LaserConfig, RobotConfig
 
 
 def sweep_angle(gains: np.ndarray, yaw_rad: float, fov_half_rad: float) -> float:
@@ -58,9 +56,12 @@ def sweep_angle(gains: np.ndarray, yaw_rad: float, fov_half_rad: float) -> float
 class NbvExplorer:
     name: ClassVar[str] = "nbv"
 
-    def __init__(self, config: NbvConfig, laser: LaserConfig, rng: np.random.Generator) -> None:
+    def __init__(
+        self, config: NbvConfig, robot: RobotConfig, laser: LaserConfig, rng: np.random.Generator
+    ) -> None:
         self.cfg = config
         self.laser = laser
+        self.contacts = ContactLayer(robot.radius_m)  # bumps remembered as obstacles
         self.reset(rng)
 
     def reset(self, rng: np.random.Generator) -> None:
@@ -82,7 +83,7 @@ class NbvExplorer:
         self.plan: ViewPlan | None = None
         self.next_plan_s = 0.0
         self.penalised: list[tuple[float, float, float, float]] = []  # x, y, radius, until
-        self.bumps: list[tuple[float, float]] = []
+        self.contacts.reset()
         self.backup_until_s = -1.0
         self.best_dist_m = math.inf  # least remaining travel to the goal so far, s
         self.progress_t_s = 0.0
@@ -93,7 +94,7 @@ class NbvExplorer:
         c = self.cfg
         if any(obs.bumpers) and t_s >= self.backup_until_s:
             self.backup_until_s = t_s + c.backup_s
-            self._remember_bump(obs)
+            self.contacts.add(obs.pose, obs.bumpers, t_s)
             self._fail_goal(t_s)
         if t_s < self.backup_until_s:
             return self._out(Twist(-c.slow_mps, 0.0), "bumper")
@@ -125,23 +126,12 @@ class NbvExplorer:
         self.mode, self.last_yaw = "look", None
         self.turn_left_rad, self.turn_dir = abs(angle_rad), (1.0 if angle_rad >= 0 else -1.0)
 
-    def _remember_bump(self, obs: Observation) -> None:
-        p = obs.pose
-        for pressed, rel in zip(obs.bumpers, _BUMP_ANGLES_RAD, strict=True):
-            if pressed:  # a short arc over the bumper's span: the contact is somewhere on it
-                for da in (-0.35, 0.0, 0.35):
-                    a = p.yaw_rad + rel + da
-                    self.bumps.append(
-                        (p.x_m + _CONTACT_M * math.cos(a), p.y_m + _CONTACT_M * math.sin(a))
-                    )
-        self.bumps = self.bumps[-200:]
-
     def _replan(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> None:
         c = self.cfg
         self.next_plan_s = t_s + c.replan_s
         self.penalised = [q for q in self.penalised if q[3] > t_s]
         pen = tuple((x, y, r) for x, y, r, _ in self.penalised)
-        plan = plan_views(grid, obs.pose, self.params, tuple(self.bumps), pen)
+        plan = plan_views(grid, obs.pose, self.params, self.contacts.points(), pen)
         self.plan = plan
         views = [v for v in plan.views if v.gain >= c.min_gain_cells]
         if not views:
@@ -239,6 +229,6 @@ class NbvExplorer:
                 for v in plan.views[:10]
             ],
             "penalised": len(self.penalised),
-            "bumps": len(self.bumps),
+            "bumps": len(self.contacts),
         }  # fmt: skip
         return StrategyOutput(twist, status, telemetry)  # type: ignore[arg-type]

@@ -38,6 +38,7 @@ from mazebot.explore.base import Observation, Status, StrategyOutput
 from mazebot.explore.config import WallConfig
 from mazebot.mapping.grid import OCCUPIED, OccupancyGrid
 from mazebot.msgs import Pose2D, Twist
+from mazebot.obstacle_memory import ContactLayer
 from mazebot.sections import LaserConfig, RobotConfig
 
 REACH_M = 1.6  # map window around the robot that the follower looks at
@@ -97,7 +98,7 @@ class WallFollower:
         self.history: deque[tuple[float, float, float]] = deque()
         self.last_hist_s = -math.inf
         self.escape_yaw = 0.0
-        self.bumps: list[tuple[float, float, float]] = []
+        self.contacts = ContactLayer(self.radius_m, self.cfg.bump_memory_s, max_points=50)
         self.leave_goal = (0.0, 0.0)
         self.last_escape_s = -math.inf
         self.side_m: float | None = None
@@ -106,23 +107,13 @@ class WallFollower:
         self.event = ""
 
     # -- perception --------------------------------------------------------------------
-    def _remember_bump(self, obs: Observation, t_s: float) -> None:
-        """Keep the contact point (map frame): what the robot hit may be in no map or scan."""
-        p = obs.pose
-        for hit, ang in zip(obs.bumpers, (math.radians(60), 0.0, math.radians(-60)), strict=True):
-            if hit:
-                r = self.radius_m + 0.03
-                a = p.yaw_rad + ang
-                self.bumps.append((t_s, p.x_m + r * math.cos(a), p.y_m + r * math.sin(a)))
-        self.bumps = [b for b in self.bumps if t_s - b[0] < self.cfg.bump_memory_s][-50:]
-
     def _points(self, obs: Observation, grid: OccupancyGrid) -> tuple[np.ndarray, bool]:
         pts = obstacle_points(obs, grid, REACH_M)
-        if self.bumps:
+        if len(self.contacts):
             p = obs.pose
             c, s = math.cos(p.yaw_rad), math.sin(p.yaw_rad)
-            bx = np.array([b[1] for b in self.bumps]) - p.x_m
-            by = np.array([b[2] for b in self.bumps]) - p.y_m
+            b = self.contacts.array()
+            bx, by = b[:, 0] - p.x_m, b[:, 1] - p.y_m
             bp = np.column_stack((c * bx + s * by, -s * bx + c * by))
             pts = np.vstack((pts, bp)) if len(pts) else bp
         sp, blind = scan_points(obs, self.mount_x_m)
@@ -208,7 +199,7 @@ class WallFollower:
 
         if any(obs.bumpers):
             self.bump_until_s = t_s + c.bump_back_s
-            self._remember_bump(obs, t_s)
+            self.contacts.add(obs.pose, obs.bumpers, t_s)
             self._set("bumper", t_s, "bump: back off, then turn left")
         if t_s < self.bump_until_s:
             return self._out(Twist(-0.1, 0.0), "bumper")
