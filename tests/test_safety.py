@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from mazebot.config import MazebotConfig
-from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
+from mazebot.mapping.grid import FREE, OCCUPIED, OccupancyGrid
 from mazebot.msgs import LaserScan, Observation, Odometry, Pose2D, Twist
 from mazebot.plugins import governor_sections
-from mazebot.safety import Governor, map_clearance_m
+from mazebot.safety import Governor
 from mazebot.sim.laser import scan_from_config
 
 CFG = MazebotConfig()
@@ -127,21 +127,6 @@ def test_driving_along_a_wall_beyond_the_rule_keeps_the_top_speed():
     # reversing is always slow: nothing behind is in view
     out = g.step(obs(0.1), grid, Twist(-0.2, 0.0), 0.1)
     assert out.state == "limited" and out.twist.linear_x >= -CFG.contest.near_speed_mps
-
-
-def test_unknown_cells_near_count_as_obstacles_but_not_under_the_footprint():
-    pose = Pose2D()
-    unknown = free_grid(UNKNOWN)
-    assert map_clearance_m(pose, unknown, governor_sections(CFG), 0.8) < 0.05
-    data = free_grid().data.copy()
-    xs, ys = free_grid().cell_centres()
-    data[np.hypot(xs, ys) < CFG.robot.radius_m] = UNKNOWN
-    footprint_only = OccupancyGrid(0.05, -3.0, -3.0, data)
-    assert math.isinf(map_clearance_m(pose, footprint_only, governor_sections(CFG), 0.8))
-    cfg = CFG.model_copy(
-        update={"safety": CFG.safety.model_copy(update={"unknown_is_obstacle": False})}
-    )
-    assert math.isinf(map_clearance_m(pose, unknown, governor_sections(cfg), 0.8))
 
 
 def test_nan_beams_count_as_close():

@@ -21,10 +21,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
+import numba
 import numpy as np
 
+from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import LaserScan, Pose2D
+from mazebot.scan_memory import ScanMemory
 
 # contact angle from the heading covered by each bumper (gazebo_ros_kobuki):
 # LEFT (30°, 90°], CENTER [−30°, 30°], RIGHT [−90°, −30°); nothing behind
@@ -115,9 +119,242 @@ class LayerDistances:
 
     map_occupied_m: float
     map_unknown_m: float
-    scans_m: float
+    scan_m: float  # the current scan
+    memory_m: float  # the scans of the last seconds
     contacts_m: float
 
     @property
     def nearest_m(self) -> float:
-        return min(self.map_occupied_m, self.map_unknown_m, self.scans_m, self.contacts_m)
+        return min(
+            self.map_occupied_m, self.map_unknown_m, self.scan_m, self.memory_m, self.contacts_m
+        )
+
+
+class Motion(NamedTuple):
+    """A stretch of motion as the kernels take it: from (x, y, yaw) along an arc of signed
+    length `length_m` (negative: reversing) and curvature `curvature_per_m` (yaw per metre of
+    forward travel), as a polyline of `samples` + 1 points."""
+
+    x_m: float
+    y_m: float
+    yaw_rad: float
+    length_m: float
+    curvature_per_m: float
+    samples: int
+
+
+class GridQuery(NamedTuple):
+    """What counts in the map layer: cells within `reach_m` of the motion's start; unknown
+    cells when `unknown_is_obstacle`, except those under the footprint (`radius_m`: the robot
+    stands there)."""
+
+    reach_m: float
+    radius_m: float
+    unknown_is_obstacle: bool
+
+
+class ScanGeometry(NamedTuple):
+    """A scan's beam layout and the laser's mount, for turning ranges into points."""
+
+    angle_min_rad: float
+    angle_increment_rad: float
+    range_min_m: float
+    range_max_m: float
+    mount_x_m: float
+    nan_is_near: bool  # a NaN (or too-close) beam is an obstacle at range_min
+
+
+@numba.njit(cache=True)
+def _polyline(m: Motion) -> np.ndarray:  # pragma: no cover - compiled
+    n = max(m.samples, 1)
+    out = np.empty((n + 1, 2))
+    for k in range(n + 1):
+        s = m.length_m * k / n
+        if abs(m.curvature_per_m * s) < 1e-9:
+            dx, dy = s, 0.0
+        else:
+            th = m.curvature_per_m * s
+            dx, dy = math.sin(th) / m.curvature_per_m, (1.0 - math.cos(th)) / m.curvature_per_m
+        c, sn = math.cos(m.yaw_rad), math.sin(m.yaw_rad)
+        out[k, 0] = m.x_m + c * dx - sn * dy
+        out[k, 1] = m.y_m + sn * dx + c * dy
+    return out
+
+
+@numba.njit(cache=True)
+def _to_polyline(line: np.ndarray, x: float, y: float) -> float:  # pragma: no cover - compiled
+    best = (line[0, 0] - x) ** 2 + (line[0, 1] - y) ** 2
+    for k in range(line.shape[0] - 1):
+        ax, ay = line[k, 0], line[k, 1]
+        bx, by = line[k + 1, 0] - ax, line[k + 1, 1] - ay
+        ll = bx * bx + by * by
+        u = 0.0 if ll <= 0.0 else min(1.0, max(0.0, ((x - ax) * bx + (y - ay) * by) / ll))
+        d = (ax + u * bx - x) ** 2 + (ay + u * by - y) ** 2
+        if d < best:
+            best = d
+    return best
+
+
+@numba.njit(cache=True)
+def grid_nearest_along(
+    data: np.ndarray, origin_x_m: float, origin_y_m: float, res_m: float, m: Motion, q: GridQuery
+) -> tuple[float, float]:  # pragma: no cover - compiled
+    """(occupied, unknown): the least distance from the motion's polyline to a cell that counts
+    (its centre, less half a cell's diagonal; inf when none; -inf for unknown when the whole
+    reach lies off the grid and unknown counts)."""
+    line = _polyline(m)
+    h, w = data.shape
+    lo_x, hi_x = np.min(line[:, 0]) - q.reach_m, np.max(line[:, 0]) + q.reach_m
+    lo_y, hi_y = np.min(line[:, 1]) - q.reach_m, np.max(line[:, 1]) + q.reach_m
+    c0 = max(int(math.floor((lo_x - origin_x_m) / res_m)), 0)
+    c1 = min(int(math.floor((hi_x - origin_x_m) / res_m)), w - 1)
+    r0 = max(int(math.floor((lo_y - origin_y_m) / res_m)), 0)
+    r1 = min(int(math.floor((hi_y - origin_y_m) / res_m)), h - 1)
+    if r0 > r1 or c0 > c1:
+        return math.inf, -math.inf if q.unknown_is_obstacle else math.inf
+    occ, unk = math.inf, math.inf
+    reach2, foot2 = q.reach_m * q.reach_m, q.radius_m * q.radius_m
+    for r in range(r0, r1 + 1):
+        y = origin_y_m + (r + 0.5) * res_m
+        for c in range(c0, c1 + 1):
+            v = data[r, c]
+            is_occ = v >= 50
+            if not is_occ and not (v == -1 and q.unknown_is_obstacle):
+                continue
+            x = origin_x_m + (c + 0.5) * res_m
+            d0 = (x - m.x_m) ** 2 + (y - m.y_m) ** 2
+            if d0 > reach2 or (not is_occ and d0 < foot2):
+                continue
+            d = _to_polyline(line, x, y)
+            if is_occ:
+                occ = min(occ, d)
+            else:
+                unk = min(unk, d)
+    half = res_m * math.sqrt(0.5)
+    return math.sqrt(occ) - half, math.sqrt(unk) - half
+
+
+@numba.njit(cache=True)
+def points_nearest_along(
+    pts: np.ndarray, t: np.ndarray, t_min: float, m: Motion
+) -> float:  # pragma: no cover - compiled
+    """The least distance from the motion's polyline to a point seen at `t_min` or later
+    (NaN points are skipped; inf when none)."""
+    line = _polyline(m)
+    best = math.inf
+    for i in range(pts.shape[0]):
+        if t[i] >= t_min and pts[i, 0] == pts[i, 0]:
+            best = min(best, _to_polyline(line, pts[i, 0], pts[i, 1]))
+    return math.sqrt(best)
+
+
+@numba.njit(cache=True)
+def scan_points(
+    ranges: np.ndarray, g: ScanGeometry, x_m: float, y_m: float, yaw_rad: float
+) -> np.ndarray:  # pragma: no cover - compiled
+    """Every beam's endpoint in the frame of the pose (x, y, yaw), shape (n, 2); NaN rows for
+    beams that are no obstacle (no return, or too close when not `nan_is_near`)."""
+    n = ranges.shape[0]
+    out = np.full((n, 2), np.nan)
+    c, s = math.cos(yaw_rad), math.sin(yaw_rad)
+    for i in range(n):
+        r = ranges[i]
+        if math.isfinite(r) and g.range_min_m <= r <= g.range_max_m:
+            rr = r
+        elif g.nan_is_near and (r != r or r < g.range_min_m):
+            rr = g.range_min_m
+        else:
+            continue
+        a = g.angle_min_rad + g.angle_increment_rad * i
+        bx, by = g.mount_x_m + rr * math.cos(a), rr * math.sin(a)
+        out[i, 0] = x_m + c * bx - s * by
+        out[i, 1] = y_m + s * bx + c * by
+    return out
+
+
+class ObstacleMemory:
+    """The three layers for the governor: the map (map frame, handed in with each query), the
+    scan returns of the last `scan_horizon_s` (odometry frame), the contacts (odometry frame)."""
+
+    def __init__(
+        self,
+        radius_m: float,
+        geometry: ScanGeometry,
+        scan_horizon_s: float,
+        scan_stride: int,
+        contact_horizon_s: float = math.inf,
+    ) -> None:
+        self.radius_m = radius_m
+        self.geometry = geometry
+        self.scan_stride = scan_stride
+        self.scans = ScanMemory(scan_horizon_s)
+        self.contacts = ContactLayer(radius_m, contact_horizon_s)
+        self._now = np.zeros((0, 2))
+        self._now_t = np.zeros(0)
+
+    def reset(self) -> None:
+        self.scans.clear()
+        self.contacts.reset()
+        self._now, self._now_t = np.zeros((0, 2)), np.zeros(0)
+
+    def observe(
+        self,
+        odom_pose: Pose2D,
+        scan: LaserScan | None,
+        scan_is_new: bool,
+        bumpers: tuple[bool, bool, bool],
+        t_s: float,
+    ) -> None:
+        """Fold in one tick (odometry frame): the current scan's returns (remembered when new,
+        every `scan_stride`-th beam) and a contact where a bumper is pressed."""
+        p = odom_pose
+        if scan is not None and len(scan.ranges):
+            ranges = np.asarray(scan.ranges, dtype=np.float64)
+            self._now = scan_points(ranges, self.geometry, p.x_m, p.y_m, p.yaw_rad)
+            self._now_t = np.zeros(len(self._now))
+            if scan_is_new and self.scans.horizon_s > 0:
+                kept = self._now[:: self.scan_stride]
+                self.scans.add(t_s, kept[np.isfinite(kept[:, 0])])
+        else:
+            self._now, self._now_t = np.zeros((0, 2)), np.zeros(0)
+        if any(bumpers):
+            self.contacts.add(p, bumpers, t_s)
+
+    def nearest_obstacle_along(
+        self,
+        map_motion: Motion,
+        odom_motion: Motion,
+        grid: OccupancyGrid,
+        query: GridQuery,
+        t_s: float,
+    ) -> LayerDistances:
+        """The least centre distance to each layer over one stretch of motion, given in the map
+        frame (for the map layer) and in the odometry frame (for the others)."""
+        occ, unk = grid_nearest_along(
+            grid.data, grid.origin_x_m, grid.origin_y_m, grid.resolution_m, map_motion, query
+        )
+        now = points_nearest_along(self._now, self._now_t, 0.0, odom_motion)
+        mem = points_nearest_along(
+            self.scans.pts, self.scans.t, t_s - self.scans.horizon_s, odom_motion
+        )
+        cts = self.contacts.array()
+        hit = points_nearest_along(cts, np.zeros(len(cts)), 0.0, odom_motion)
+        return LayerDistances(occ, unk, now, mem, hit)
+
+    def clearance_m(
+        self,
+        map_pose: Pose2D,
+        odom_pose: Pose2D,
+        grid: OccupancyGrid,
+        query: GridQuery,
+        t_s: float,
+    ) -> float:
+        """The centre distance from where the robot stands (in both frames) to the nearest
+        remembered obstacle of any layer."""
+        return self.nearest_obstacle_along(
+            Motion(map_pose.x_m, map_pose.y_m, 0.0, 0.0, 0.0, 1),
+            Motion(odom_pose.x_m, odom_pose.y_m, 0.0, 0.0, 0.0, 1),
+            grid,
+            query,
+            t_s,
+        ).nearest_m

@@ -38,10 +38,10 @@ from typing import Any
 
 import numpy as np
 
-from mazebot.mapping.grid import OCCUPIED, UNKNOWN, OccupancyGrid
+from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Observation, Pose2D, Twist
+from mazebot.obstacle_memory import GridQuery, LayerDistances, Motion, ObstacleMemory, ScanGeometry
 from mazebot.safety_config import SafetyConfig
-from mazebot.scan_memory import ScanMemory
 from mazebot.sections import ContestConfig, LaserConfig, RobotConfig, SimConfig
 
 
@@ -64,85 +64,6 @@ class GovernorOutput:
     telemetry: dict[str, Any] = field(default_factory=dict)
 
 
-def scan_clearance_m(
-    obs: Observation, config: GovernorSections, ahead_m: tuple[float, ...] = (0.0,)
-) -> float:
-    """Edge-to-obstacle distance seen in the current scan (inf without a scan or a return),
-    the smallest over the robot's centre moved `ahead_m` along its heading."""
-    scan = obs.scan
-    if scan is None or len(scan.ranges) == 0:
-        return math.inf
-    r = np.asarray(scan.ranges, dtype=np.float64)
-    a = scan.angles_rad
-    use = np.isfinite(r) & (r >= scan.range_min) & (r <= scan.range_max)
-    close = np.isnan(r) | (r < scan.range_min)
-    rr = np.where(use, r, scan.range_min)
-    pick = use | close if config.safety.nan_beam_is_near else use
-    if not np.any(pick):
-        return math.inf
-    mx = config.laser.mount_x_m
-    px, py = mx + rr[pick] * np.cos(a[pick]), rr[pick] * np.sin(a[pick])
-    d = min(float(np.min(np.hypot(px - s, py))) for s in ahead_m)
-    return d - config.robot.radius_m
-
-
-def scan_points_odom(obs: Observation, config: GovernorSections, stride: int) -> np.ndarray:
-    """Every `stride`-th beam endpoint of the current scan in the odometry frame (NaN or
-    too-close beams at range_min, as `scan_clearance_m` counts them), shape (n, 2)."""
-    scan = obs.scan
-    if scan is None or len(scan.ranges) == 0:
-        return np.zeros((0, 2))
-    r = np.asarray(scan.ranges, dtype=np.float64)[::stride]
-    a = scan.angles_rad[::stride]
-    use = np.isfinite(r) & (r >= scan.range_min) & (r <= scan.range_max)
-    close = np.isnan(r) | (r < scan.range_min)
-    pick = use | close if config.safety.nan_beam_is_near else use
-    rr = np.where(use, r, scan.range_min)[pick]
-    a = a[pick]
-    p = obs.odom.pose
-    mx = config.laser.mount_x_m
-    bx, by = mx + rr * np.cos(a), rr * np.sin(a)
-    c, s = math.cos(p.yaw_rad), math.sin(p.yaw_rad)
-    return np.column_stack((p.x_m + c * bx - s * by, p.y_m + s * bx + c * by))
-
-
-def map_clearance_m(
-    pose: Pose2D,
-    grid: OccupancyGrid,
-    config: GovernorSections,
-    reach_m: float,
-    ahead_m: tuple[float, ...] = (0.0,),
-) -> float:
-    """Edge distance to the nearest occupied (or unknown, if so configured) map cell within
-    ``reach_m`` of the centre, the smallest over the centre moved ``ahead_m`` along the heading;
-    inf when there is none. Unknown cells under the footprint are ignored (the robot stands
-    there); occupied ones are not."""
-    res = grid.resolution_m
-    cells = grid.window(pose.x_m, pose.y_m, reach_m)
-    if cells is None:
-        return -math.inf if config.safety.unknown_is_obstacle else math.inf
-    win = grid.data[cells]
-    ys = grid.origin_y_m + (np.arange(cells[0].start, cells[0].stop) + 0.5) * res
-    xs = grid.origin_x_m + (np.arange(cells[1].start, cells[1].stop) + 0.5) * res
-    dist = np.hypot(xs[None, :] - pose.x_m, ys[:, None] - pose.y_m)
-    radius = config.robot.radius_m
-    mask = win >= OCCUPIED // 2
-    if config.safety.unknown_is_obstacle:
-        mask |= (win == UNKNOWN) & (dist >= radius)
-    mask &= dist <= reach_m
-    if not np.any(mask):
-        return math.inf
-    gx, gy = (
-        np.broadcast_to(xs[None, :], win.shape)[mask],
-        np.broadcast_to(ys[:, None], win.shape)[mask],
-    )
-    c, sn = math.cos(pose.yaw_rad), math.sin(pose.yaw_rad)
-    best = min(
-        float(np.min(np.hypot(gx - (pose.x_m + s * c), gy - (pose.y_m + s * sn)))) for s in ahead_m
-    )
-    return best - res * math.sqrt(0.5) - radius
-
-
 class Governor:
     """Filters the desired twist each tick; see the module docstring for the rules."""
 
@@ -155,25 +76,37 @@ class Governor:
         self._jump_until_s = -math.inf
         self._last_scan_arrival_s: float | None = None
         self._nan_since_s: float | None = None
-        self._memory = ScanMemory(self.config.safety.memory_s)
-
-    _ahead_m: tuple[float, ...] = (0.0,)
-
-    def _memory_clearance_m(self, obs: Observation, t_s: float) -> float:
-        """Edge distance to the scan returns of the last ``memory_s`` seconds, kept in the
-        odometry frame: walls beside the robot that it saw coming, with only seconds of
-        odometry drift (the map may hold them far off after a long drift)."""
-        sc = self.config.safety
-        if sc.memory_s <= 0:
-            return math.inf
-        if obs.scan is not None and obs.scan_is_new:
-            self._memory.add(t_s, scan_points_odom(obs, self.config, sc.memory_stride))
-        p = obs.odom.pose
-        c, sn = math.cos(p.yaw_rad), math.sin(p.yaw_rad)
-        d = min(self._memory.nearest_m(p.x_m + s * c, p.y_m + s * sn, t_s) for s in self._ahead_m)
-        return d - self.config.robot.radius_m
+        c = self.config
+        la, sc = c.laser, c.safety
+        geometry = ScanGeometry(
+            la.angle_min_rad, la.angle_increment_rad, la.range_min_m, la.range_max_m,
+            la.mount_x_m, sc.nan_beam_is_near,
+        )  # fmt: skip
+        # the scan's beam layout comes with each scan; the laser section's is the default
+        self.memory = ObstacleMemory(c.robot.radius_m, geometry, sc.memory_s, sc.memory_stride)
 
     # -- helpers -------------------------------------------------------------------------
+    def _distances(
+        self, obs: Observation, grid: OccupancyGrid, length_m: float, curvature: float,
+        t_s: float, beyond_m: float,
+    ) -> LayerDistances:  # fmt: skip
+        """Fold in this tick's scan and bumpers, then the least centre distance per layer
+        along `length_m` of travel (map layer: cells within `beyond_m` + the robot's radius
+        of the centre)."""
+        c = self.config
+        self.memory.observe(obs.odom.pose, obs.scan, obs.scan_is_new, obs.bumpers, t_s)
+        p, q = obs.pose, obs.odom.pose
+        n = 2
+        query = GridQuery(
+            beyond_m + c.robot.radius_m + grid.resolution_m, c.robot.radius_m,
+            c.safety.unknown_is_obstacle,
+        )  # fmt: skip
+        return self.memory.nearest_obstacle_along(
+            Motion(p.x_m, p.y_m, p.yaw_rad, length_m, curvature, n),
+            Motion(q.x_m, q.y_m, q.yaw_rad, length_m, curvature, n),
+            grid, query, t_s,
+        )  # fmt: skip
+
     def _braking_m(self, v0: float) -> float:
         c = self.config
         near = c.contest.near_speed_mps
@@ -245,11 +178,10 @@ class Governor:
         # `horizon_ticks` at up to max speed plus the braking distance, along the way it drives
         look = sc.horizon_ticks * vmax * cfg.sim.dt_s + self._braking_m(vmax)
         sign = -1.0 if v_want < 0 else 1.0
-        self._ahead_m = tuple(sign * look * f for f in (0.0, 0.5, 1.0))
-        d_scan = scan_clearance_m(obs, cfg, self._ahead_m)
-        reach = need + look + cfg.robot.radius_m + grid.resolution_m
-        d_map = map_clearance_m(obs.pose, grid, cfg, reach, self._ahead_m)
-        d_mem = self._memory_clearance_m(obs, t_s)
+        d = self._distances(obs, grid, sign * look, 0.0, t_s, need + look)
+        d_scan = d.scan_m - cfg.robot.radius_m
+        d_map = min(d.map_occupied_m, d.map_unknown_m) - cfg.robot.radius_m
+        d_mem = min(d.memory_m, d.contacts_m) - cfg.robot.radius_m
         clearance = min(d_scan, d_map, d_mem)
         # the Kinect sees nothing behind: reversing is always at the near speed
         near = clearance <= need or v_want < 0
