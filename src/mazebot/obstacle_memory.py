@@ -28,7 +28,7 @@ import numpy as np
 
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import LaserScan, Pose2D
-from mazebot.scan_memory import ScanMemory
+from mazebot.scan_memory import CHUNK, T_MAX, X0, X1, Y0, Y1, ScanMemory
 
 # contact angle from the heading covered by each bumper (gazebo_ros_kobuki):
 # LEFT (30°, 90°], CENTER [−30°, 30°], RIGHT [−90°, −30°); nothing behind
@@ -249,6 +249,27 @@ def points_nearest_along(
 
 
 @numba.njit(cache=True)
+def memory_nearest_along(
+    pts: np.ndarray, t: np.ndarray, boxes: np.ndarray, t_min: float, m: Motion, reach_m: float
+) -> float:  # pragma: no cover - compiled
+    """`points_nearest_along` over a `ScanMemory`'s buffer, skipping its chunks that hold no
+    point newer than `t_min` or lie farther than `reach_m` from the motion (inf then)."""
+    line = _polyline(m)
+    lx0, lx1 = np.min(line[:, 0]) - reach_m, np.max(line[:, 0]) + reach_m
+    ly0, ly1 = np.min(line[:, 1]) - reach_m, np.max(line[:, 1]) + reach_m
+    best = math.inf
+    for k in range(boxes.shape[0]):
+        b = boxes[k]
+        if b[T_MAX] < t_min or b[X0] > lx1 or b[X1] < lx0 or b[Y0] > ly1 or b[Y1] < ly0:
+            continue
+        for i in range(k * CHUNK, (k + 1) * CHUNK):
+            if t[i] >= t_min and pts[i, 0] == pts[i, 0]:
+                best = min(best, _to_polyline(line, pts[i, 0], pts[i, 1]))
+    d = math.sqrt(best)
+    return d if d <= reach_m else math.inf
+
+
+@numba.njit(cache=True)
 def scan_points(
     ranges: np.ndarray, g: ScanGeometry, x_m: float, y_m: float, yaw_rad: float
 ) -> np.ndarray:  # pragma: no cover - compiled
@@ -329,13 +350,15 @@ class ObstacleMemory:
         t_s: float,
     ) -> LayerDistances:
         """The least centre distance to each layer over one stretch of motion, given in the map
-        frame (for the map layer) and in the odometry frame (for the others)."""
+        frame (for the map layer) and in the odometry frame (for the others); the map's and the
+        memory's only within `query.reach_m` (inf beyond)."""
         occ, unk = grid_nearest_along(
             grid.data, grid.origin_x_m, grid.origin_y_m, grid.resolution_m, map_motion, query
         )
         now = points_nearest_along(self._now, self._now_t, 0.0, odom_motion)
-        mem = points_nearest_along(
-            self.scans.pts, self.scans.t, t_s - self.scans.horizon_s, odom_motion
+        sm = self.scans
+        mem = memory_nearest_along(
+            sm.pts, sm.t, sm.boxes, t_s - sm.horizon_s, odom_motion, query.reach_m
         )
         cts = self.contacts.array()
         hit = points_nearest_along(cts, np.zeros(len(cts)), 0.0, odom_motion)

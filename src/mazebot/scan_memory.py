@@ -2,8 +2,11 @@
 
 Points older than `horizon_s` are forgotten. Storage is one circular buffer that grows (doubling)
 only when it would overwrite points still inside the horizon, so a 10 Hz or a 30 Hz laser both
-fit; the nearest-point query is one compiled pass over the buffer, with no per-tick copying.
-Pure: time arrives with each call.
+fit. The buffer is cut into chunks of `CHUNK` slots, each with its bounding box and newest time
+(`boxes`: x_min, x_max, y_min, y_max, t_max), so a query near the robot skips the chunks that lie
+far away or hold only forgotten points (adjacent beams land in one chunk: chunks are compact).
+Writes and the nearest-point query are compiled passes, with no per-tick copying. Pure: time
+arrives with each call.
 """
 
 from __future__ import annotations
@@ -12,6 +15,9 @@ import math
 
 import numba
 import numpy as np
+
+CHUNK = 16  # slots per chunk
+X0, X1, Y0, Y1, T_MAX = range(5)  # the columns of `boxes`
 
 
 @numba.njit(cache=True)
@@ -28,15 +34,56 @@ def _min_dist(
     return math.sqrt(best)
 
 
+@numba.njit(cache=True)
+def _reboxed(pts: np.ndarray, t: np.ndarray, boxes: np.ndarray, k: int) -> None:  # pragma: no cover
+    x0, x1, y0, y1, tm = math.inf, -math.inf, math.inf, -math.inf, -math.inf
+    for j in range(k * CHUNK, (k + 1) * CHUNK):
+        if pts[j, 0] == pts[j, 0]:
+            x0, x1 = min(x0, pts[j, 0]), max(x1, pts[j, 0])
+            y0, y1 = min(y0, pts[j, 1]), max(y1, pts[j, 1])
+            tm = max(tm, t[j])
+    boxes[k, X0], boxes[k, X1], boxes[k, Y0], boxes[k, Y1], boxes[k, T_MAX] = x0, x1, y0, y1, tm
+
+
+@numba.njit(cache=True)
+def _write(
+    pts: np.ndarray, t: np.ndarray, boxes: np.ndarray, head: int, new: np.ndarray, t_s: float
+) -> int:  # pragma: no cover
+    cap = t.shape[0]
+    n = new.shape[0]
+    for i in range(n):
+        j = (head + i) % cap
+        pts[j, 0], pts[j, 1], t[j] = new[i, 0], new[i, 1], t_s
+    first, last = head // CHUNK, (head + n - 1) // CHUNK
+    for k in range(first, last + 1):
+        _reboxed(pts, t, boxes, k % (cap // CHUNK))
+    return (head + n) % cap
+
+
+@numba.njit(cache=True)
+def _any_live(t: np.ndarray, head: int, n: int, t_min: float) -> bool:  # pragma: no cover
+    cap = t.shape[0]
+    for i in range(n):  # noqa: SIM110 (a compiled loop: no generators)
+        if t[(head + i) % cap] >= t_min:
+            return True
+    return False
+
+
 class ScanMemory:
     def __init__(self, horizon_s: float, capacity: int = 8192) -> None:
         self.horizon_s = horizon_s
-        self.pts = np.zeros((capacity, 2))
-        self.t = np.full(capacity, -np.inf)
+        cap = max(CHUNK, -(-capacity // CHUNK) * CHUNK)
+        self._alloc(cap)
         self.head = 0
 
+    def _alloc(self, cap: int) -> None:
+        self.pts = np.full((cap, 2), np.nan)
+        self.t = np.full(cap, -np.inf)
+        self.boxes = np.full((cap // CHUNK, 5), np.nan)
+        self.boxes[:, T_MAX] = -np.inf
+
     def clear(self) -> None:
-        self.t[:] = -np.inf
+        self._alloc(len(self.t))
         self.head = 0
 
     def add(self, t_s: float, points: np.ndarray) -> None:
@@ -44,25 +91,23 @@ class ScanMemory:
         n = len(points)
         if n == 0:
             return
-        while n > len(self.t) or self._would_overwrite_live(n, t_s):
+        while n > len(self.t) or _any_live(self.t, self.head, n, t_s - self.horizon_s):
             self._grow()
-        idx = (self.head + np.arange(n)) % len(self.t)
-        self.pts[idx] = points
-        self.t[idx] = t_s
-        self.head = int((self.head + n) % len(self.t))
+        pts = np.ascontiguousarray(points, dtype=np.float64)
+        self.head = int(_write(self.pts, self.t, self.boxes, self.head, pts, float(t_s)))
 
     def nearest_m(self, x_m: float, y_m: float, t_s: float) -> float:
         """Distance from a point to the nearest remembered return (inf when none)."""
         return float(_min_dist(self.pts, self.t, t_s - self.horizon_s, x_m, y_m))
 
-    def _would_overwrite_live(self, n: int, t_s: float) -> bool:
-        idx = (self.head + np.arange(n)) % len(self.t)
-        return bool(np.any(self.t[idx] >= t_s - self.horizon_s))
-
     def _grow(self) -> None:
         order = np.roll(np.arange(len(self.t)), -self.head)  # oldest first
-        cap = 2 * len(self.t)
-        pts, t = np.zeros((cap, 2)), np.full(cap, -np.inf)
-        pts[: len(order)], t[: len(order)] = self.pts[order], self.t[order]
-        self.head = len(order)
-        self.pts, self.t = pts, t
+        pts, t = self.pts[order], self.t[order]
+        self._alloc(2 * len(self.t))
+        self.head = 0
+        live = np.isfinite(t)
+        if live.any():
+            self.head = int(_write(self.pts, self.t, self.boxes, 0, pts[live], 0.0))
+            self.t[: self.head] = t[live]
+            for k in range(-(-self.head // CHUNK)):
+                _reboxed(self.pts, self.t, self.boxes, k)
