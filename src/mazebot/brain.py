@@ -67,9 +67,21 @@ class Decision:
 
 
 class Brain:
-    def __init__(self, config: MazebotConfig, strategy: str | None, mapper: str, seed: int) -> None:
+    def __init__(
+        self,
+        config: MazebotConfig,
+        strategy: str | None,
+        mapper: str,
+        seed: int,
+        governed: bool = True,
+    ) -> None:
         """`strategy=None`: no strategy; every `decide` is given the command (an outside
-        controller, e.g. a learned policy in `mazebot.gym`) in its place."""
+        controller, e.g. a learned policy in `mazebot.gym`) in its place. `governed=False`
+        (only for such a controller, as the gym's ``governor=False``): neither the governor nor
+        the fault guard runs; the command goes out as given, state "off"."""
+        if not governed and strategy is not None:
+            raise ValueError("a strategy always runs under the governor")
+        self.governed = governed
         streams = seed_streams(seed)
         self.config = config
         self.mapper_name = mapper
@@ -154,6 +166,9 @@ class Brain:
             out = self.strategy.step(strategy_obs, grid, t_s)
         else:
             raise ValueError("a Brain without a strategy needs the command to decide on")
+        if not self.governed:
+            self._odom_fault = None
+            return Decision(obs, grid, out, GovernorOutput(out.twist, "off", ""))
         gov = self.governor.step(obs, grid, out.twist, t_s)
         gov = self.guard.step(gov, obs, t_s, self._odom_fault, trust, lost)
         self._odom_fault = None

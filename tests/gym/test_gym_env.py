@@ -78,6 +78,25 @@ def test_random_policy_with_the_governor_never_breaks_the_speed_rule() -> None:
     assert totals[False] > 0
 
 
+def test_governor_off_really_is_off(monkeypatch: pytest.MonkeyPatch) -> None:
+    """`governor=False`: neither the governor nor the fault guard runs; the action is sent."""
+    from mazebot.safety import Governor
+    from mazebot.safety_faults import FaultGuard
+
+    def refuse(*_: object, **__: object) -> None:
+        raise AssertionError("ran with governor=False")
+
+    monkeypatch.setattr(Governor, "step", refuse)
+    monkeypatch.setattr(FaultGuard, "step", refuse)
+    env = gym.make("mazebot/Explore-v0", governor=False, map_crop_cells=0)
+    env.reset(seed=3)
+    for _ in range(5):
+        _, _, _, _, info = env.step(np.array([0.5, 0.3], dtype=np.float32))
+        assert info["governor_state"] == "off" and not info["overridden"]
+        assert info["cmd"] == pytest.approx([0.5, 0.3])
+    env.close()
+
+
 def test_info_says_when_and_why_the_governor_overrode() -> None:
     env = gym.make("mazebot/Explore-v0")
     env.reset(seed=5)

@@ -5,7 +5,8 @@ through the safety governor (unless ``governor=False``) to the simulated TurtleB
 folds in the new odometry and scan. The robot's side is `mazebot.brain.Brain` without a
 strategy — the action is its command — so mapper, odometry repair, map trust, governor and
 fault guard are exactly those of `mazebot run` and the ROS node; simulator, ground truth and
-coverage are the run loop's. (With ``governor=False`` the Brain still runs, its twist unused.)
+coverage are the run loop's. With ``governor=False`` neither the governor nor the fault guard
+runs (the Brain is built ungoverned): the action goes to the robot as given.
 
 - ``reset(seed=…, options={"world": …})`` draws an episode seed N from the environment's
   generator (seeded by ``seed``) and makes the episode `mazebot run --seed N` would run: the
@@ -122,7 +123,9 @@ class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self.sim = Simulator(world, simulator_sections(self.config), sim_rng)
         # the robot's side as `mazebot run` and the ROS node run it, the action in place of a
         # strategy: mapper (with odometry repair and map trust) → governor → fault guard
-        self.brain = Brain(self.config, None, self.opts.mapper, self.episode_seed)
+        self.brain = Brain(
+            self.config, None, self.opts.mapper, self.episode_seed, governed=self.opts.governor
+        )
         self.truth = GroundTruth(world, self.start)
         self.explorable_m2 = self.truth.n_explorable * self.truth.res**2
         self.collisions = 0
@@ -169,8 +172,6 @@ class ExploreEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         st = self._last
         gov = self.brain.decide(st.t_s, st.odom, st.bumpers, command=desired).governor
         cmd, state, reason = gov.twist, gov.state, gov.reason
-        if not self.opts.governor:
-            cmd, state, reason = desired, "off", ""
         nxt = self.sim.step(cmd)
         presses = sum(1 for e in nxt.bumper_events if e.state == BumperEvent.PRESSED)
         self.collisions += presses
