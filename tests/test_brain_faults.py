@@ -6,6 +6,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numpy as np
+
 from mazebot.config import MazebotConfig, with_overrides
 from mazebot.runner import Episode, RunSpec
 from mazebot.world.resolve import resolve_world
@@ -37,3 +39,26 @@ def test_slam_keeps_its_map_and_pose_through_an_odometry_reset_and_a_jump(
     err = math.hypot(true_map.x_m - last[7], true_map.y_m - last[8])
     assert err < 0.15  # the estimate did not follow the jumped odometry
     assert res.measures["violations"] == 0
+
+
+def test_the_fault_schedule_follows_the_seed_alone_and_leaves_the_sensor_noise_alone() -> None:
+    cfg = with_overrides(MazebotConfig(), {"faults.preset": "all"})
+
+    def episode(maze: int, config: MazebotConfig, seed: int = 3) -> Episode:
+        return Episode(RunSpec(resolve_world(None, maze), config, "wander", "odom", seed, 120.0))
+
+    a, b = episode(1, cfg), episode(2, cfg)
+    assert a.faults is not None and b.faults is not None
+    assert len(a.faults.schedule.events) > 3
+    assert a.faults.schedule.as_list() == b.faults.schedule.as_list()  # the maze plays no part
+    assert episode(1, cfg, 4).faults.schedule.as_list() != a.faults.schedule.as_list()
+    first = min(e["start_s"] for e in a.faults.schedule.as_list() if e["kind"] != "veer")
+    quiet = with_overrides(MazebotConfig(), {"faults.preset": "dropout", "faults.first_s": 8.0})
+    plain, faulty = episode(1, MazebotConfig()), episode(1, quiet)
+    assert first > 0
+    for _ in range(70):  # the same scans, noise and all, until the first fault can start
+        plain.step(), faulty.step()
+        fs, ps = faulty._last.scan, plain._last.scan
+        assert (fs is None) == (ps is None)
+        assert fs is None or np.array_equal(fs.ranges, ps.ranges, equal_nan=True)
+        assert faulty._last.odom == plain._last.odom

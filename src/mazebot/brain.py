@@ -15,7 +15,9 @@ Faults the brain notices on its own (`mazebot.safety_faults` says how the robot 
 odometry that jumped or was reset is re-anchored before anything uses it
 (`mazebot.odometry_repair`); every scan is checked against the map at the predicted pose
 before the mapper folds it in (`mazebot.mapping.trust`), and when the map is lost the brain
-says so (`maps_lost`), starts a new map and restarts the strategy on it.
+first tries to re-localise in it (`mazebot.relocalise`: a turn in place, a global search of
+its scans against the frozen map; `relocalisations` records every attempt); only when that
+fails does it say the map is lost (`maps_lost`), start a new map and restart the strategy.
 """
 
 from __future__ import annotations
@@ -33,10 +35,12 @@ from mazebot.mapping.trust import MapTrust, TrustReport
 from mazebot.msgs import LaserScan, Observation, Odometry, Pose2D, Twist
 from mazebot.odometry_repair import OdometryRepair
 from mazebot.plugins import governor_sections, make_mapper, make_strategy
+from mazebot.relocalise import Relocaliser
 from mazebot.safety import Governor, GovernorOutput
 from mazebot.safety_faults import FaultGuard
 
 MAP_EPOCH = 1_000_000_000  # map_version step when a new map replaces a lost one
+RELOC_RETRY_S = 20.0  # lost again this soon after re-localising: start a new map instead
 
 
 @dataclass(frozen=True, slots=True)
@@ -103,7 +107,10 @@ class Brain:
         self.scan: LaserScan | None = None
         self._scan_is_new = False
         self._odom_fault: str | None = None
+        self._lost_reason = ""
         self.maps_lost: list[dict[str, Any]] = []  # {"t_s", "reason"} per lost map
+        self.reloc = Relocaliser(rc, config.laser.mount_x_m)
+        self.relocalisations: list[dict[str, Any]] = []  # every attempt, accepted or not
 
     @property
     def needs_truth(self) -> bool:
@@ -120,6 +127,13 @@ class Brain:
         if fixed.fault is not None and self._odom_fault is None:
             self._odom_fault = fixed.fault
         odom = fixed.odom
+        if self.reloc.active:  # the map is frozen while the turn gathers its scans
+            if scan is not None:
+                self.reloc.add(scan, odom.pose)
+                self.scan, self._scan_is_new = scan, True
+            self.odom = odom
+            self.pose = self.mapper.update(odom, None, None)
+            return self.pose
         if scan is not None and not self.needs_truth:
             moved = odom.pose if self.odom is None else odom.pose.relative_to(self.odom.pose)
             predicted = moved if self.odom is None else self.pose.compose(moved)
@@ -129,6 +143,37 @@ class Brain:
         if scan is not None:
             self.scan, self._scan_is_new = scan, True
         return self.pose
+
+    def _relocalise(self, t_s: float, reason: str) -> str | None:
+        """End the gathering turn: move the mapper to the pose found, or lose the map (its
+        reason returned)."""
+        assert self.odom is not None
+        res = self.reloc.solve(self.odom.pose)
+        self.relocalisations.append(
+            {"t_s": round(t_s, 3), "started_s": round(self.reloc.started_s, 3), "lost": reason}
+            | res.as_dict()
+        )
+        if not res.accepted:
+            lost = f"{reason}; re-localisation failed ({res.reason})"
+            self._lose_map(t_s, lost)
+            return lost
+        self.mapper.relocalise(res.pose, self.odom)
+        self.pose = res.pose
+        self.trust.reset()
+        if self.strategy is not None:
+            self.strategy.reset(self._streams.strategy)
+        return None
+
+    def _can_relocalise(self, t_s: float) -> bool:
+        """Enabled, the mapper can move its pose, and no accepted re-localisation was undone
+        within RELOC_RETRY_S (a wrong one: then the map itself is in doubt)."""
+        last_ok = max((r["t_s"] for r in self.relocalisations if r["accepted"]), default=-1e9)
+        return (
+            self.config.recovery.reloc_enabled
+            and self.odom is not None
+            and hasattr(self.mapper, "relocalise")
+            and t_s - last_ok > RELOC_RETRY_S
+        )
 
     def _lose_map(self, t_s: float, reason: str) -> None:
         """Say the map is lost, start a new one from here, restart the strategy on it."""
@@ -151,14 +196,27 @@ class Brain:
         A `command` stands in for the strategy's twist; the governor filters it all the same."""
         trust: TrustReport = self.trust.update(t_s, None, self.pose, self.mapper.grid())
         lost = None
-        if trust.state == "lost":
-            lost = trust.reason
-            self._lose_map(t_s, lost)
+        if self.reloc.active and self.reloc.gathered(t_s):
+            lost = self._relocalise(t_s, self._lost_reason)
+            trust = self.trust.report
+        elif trust.state == "lost" and not self.reloc.active:
+            if self._can_relocalise(t_s):
+                assert self.odom is not None
+                self._lost_reason = trust.reason
+                self.reloc.start(t_s, self.odom.pose, self.pose, self.mapper.grid())
+                self.trust.reset()
+                trust = self.trust.report
+            else:
+                lost = trust.reason
+                self._lose_map(t_s, lost)
         grid = self.mapper.grid()
         seen = self.odom if self.odom is not None else odom
         obs = Observation(t_s, seen, self.scan, self._scan_is_new, bumpers, self.pose)
         self._scan_is_new = False
-        if command is not None:
+        if self.reloc.active:
+            turned = round(math.degrees(self.reloc.turned_rad))
+            out = StrategyOutput(self.reloc.command(), "scanning", {"relocalising_deg": turned})
+        elif command is not None:
             out = StrategyOutput(command, "exploring")
         elif self.strategy is not None:
             seen_bumpers = self.guard.strategy_bumpers(bumpers)

@@ -43,3 +43,33 @@ class RecoveryConfig(BaseModel):
     map_lost_hold_s: float = Field(
         1.0, ge=0, description="stand still this long after declaring the map lost, s"
     )
+    reloc_enabled: bool = Field(
+        True, description="on a lost map, try to re-localise in it before starting a new one"
+    )
+    reloc_turn_deg: float = Field(
+        360.0, gt=0, le=720, description="turn in place this far to gather the scans, deg"
+    )
+    reloc_turn_radps: float = Field(
+        0.6, gt=0, description="yaw rate of that turn, rad/s (the Kinect sees 60° at a time)"
+    )
+    reloc_window_m: float = Field(
+        1.5, gt=0, description="search this far around the pose the map was lost at, m"
+    )
+    reloc_sigma_m: float = Field(
+        0.08, gt=0, description="width of the likelihood field the scans are scored on, m"
+    )
+    reloc_min_score: float = Field(
+        0.55, gt=0, le=1, description="mean field value at the best pose needed to accept it"
+    )
+    reloc_max_ambiguity: float = Field(
+        0.85,
+        gt=0,
+        le=1,
+        description="accept only when the best distinct other pose scores under this share",
+    )
+    reloc_max_contradicting: float = Field(
+        0.1, ge=0, le=1, description="share of points on mapped free space allowed at the pose"
+    )
+    reloc_min_points: int = Field(
+        60, ge=1, description="distinct returns (0.05 m cells) needed to search at all"
+    )

@@ -24,6 +24,7 @@ while collisions, violations and the measures come from the true step.
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import InitVar, dataclass, field
@@ -160,7 +161,17 @@ class Episode:
         return frame
 
     def _decide(self, st: SimStep, seen: SimStep) -> Frame:
+        tried, lost = len(self.brain.relocalisations), len(self.brain.maps_lost)
         d = self.brain.decide(st.t_s, seen.odom, seen.bumpers)
+        if len(self.brain.relocalisations) > tried and lost == 0:
+            # judged against the truth, for the record, while the map frame is the start's
+            truth = st.true_pose.relative_to(self.start)
+            found = Pose2D(*self.brain.relocalisations[-1]["found"])
+            err = found.relative_to(truth)
+            self.brain.relocalisations[-1].update(
+                error_m=round(math.hypot(err.x_m, err.y_m), 3),
+                error_deg=round(math.degrees(abs(err.yaw_rad)), 1),
+            )
         out, gov = d.output, d.governor
         frame = Frame(
             t_s=st.t_s,
@@ -246,7 +257,13 @@ class Episode:
             self.violations,
             self.max_penetration_m,
         )
-        measures.update(maps_lost=len(self.brain.maps_lost), **self._fault_measures(traj))
+        relocs = self.brain.relocalisations
+        measures.update(
+            maps_lost=len(self.brain.maps_lost),
+            relocalisations=len(relocs),
+            relocalised=sum(1 for r in relocs if r["accepted"]),
+            **self._fault_measures(traj),
+        )
         measures["distance_m"] = measures.pop("distance_m")  # last, as run.json always had it
         return RunResult(
             spec=self.spec,
@@ -278,7 +295,7 @@ class Episode:
         }
 
     def _fault_record(self) -> dict[str, Any]:
-        if self.faults is None and not self.brain.maps_lost:
+        if self.faults is None and not self.brain.maps_lost and not self.brain.relocalisations:
             return {}
         f = self.faults
         return {
@@ -286,6 +303,7 @@ class Episode:
             "schedule": [] if f is None else f.schedule.as_list(),
             "log": [] if f is None else f.log,
             "maps_lost": self.brain.maps_lost,
+            "relocalisations": self.brain.relocalisations,
         }
 
 

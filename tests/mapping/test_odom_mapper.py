@@ -57,3 +57,13 @@ def test_odom_mapper_uses_odometry_and_truth_mapper_the_truth() -> None:
 def test_unknown_mapper_is_a_clear_error() -> None:
     with pytest.raises(ConfigError, match="did you mean 'odom'"):
         make_mapper("odm", MazebotConfig(), np.random.default_rng(0))
+
+
+def test_relocalise_moves_the_odom_pose_and_later_motion_follows_from_there() -> None:
+    m = make_mapper("odom", MazebotConfig(), np.random.default_rng(0))
+    odom = Odometry(0.0, Pose2D(1.0, 2.0, 0.5))
+    assert m.update(odom, None) == odom.pose
+    m.relocalise(Pose2D(-0.3, 0.4, -1.0), odom)
+    p = m.update(Odometry(0.1, odom.pose.compose(Pose2D(0.2, 0.0, 0.1))), None)
+    want = Pose2D(-0.3, 0.4, -1.0).compose(Pose2D(0.2, 0.0, 0.1))
+    assert (p.x_m, p.y_m, p.yaw_rad) == pytest.approx((want.x_m, want.y_m, want.yaw_rad))

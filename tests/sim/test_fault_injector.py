@@ -11,7 +11,7 @@ from mazebot.config import MazebotConfig
 from mazebot.msgs import BumperEvent, Pose2D, Twist
 from mazebot.plugins import simulator_sections
 from mazebot.sim import Simulator
-from mazebot.sim.fault_injector import FaultInjector
+from mazebot.sim.fault_injector import KIDNAP_CLEARANCE_M, FaultInjector
 from mazebot.sim.faults import FaultEvent, FaultSchedule
 from mazebot.world.model import Box, World
 
@@ -118,7 +118,9 @@ def test_a_kidnap_moves_the_robot_to_a_free_place_unseen_by_odometry() -> None:
 def test_a_kidnap_toward_a_wall_lands_elsewhere_clear_of_it() -> None:
     sim, inj = inject(FaultEvent("kidnap", 0.1, distance_m=1.0, direction_rad=math.pi))
     run(sim, inj, 3)  # 1 m behind the start is the arena wall (x = 0)
-    assert sim.geometry.distance(sim.pose.x_m, sim.pose.y_m) >= CFG.robot.radius_m + 0.08
+    assert (
+        sim.geometry.distance(sim.pose.x_m, sim.pose.y_m) >= CFG.robot.radius_m + KIDNAP_CLEARANCE_M
+    )
 
 
 def test_lag_delivers_in_bunches_every_k_ticks_and_nothing_is_lost() -> None:

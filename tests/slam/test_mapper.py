@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from slam_synth import make_log
 
 from mazebot.config import MazebotConfig, config_from_dict, with_overrides
@@ -45,3 +46,22 @@ def test_the_slam_mapper_uses_the_live_section() -> None:
     cfg = with_overrides(MazebotConfig(), {"slam.live.particles": 3, "slam.offline.particles": 9})
     m = make_mapper("slam", cfg, np.random.default_rng(0))
     assert m.slam_config.particles == 3 and m.slam_config == cfg.slam.live
+
+
+def test_relocalise_moves_every_particle_to_the_pose_found_and_keeps_the_map() -> None:
+    cfg = with_overrides(MazebotConfig(), {"slam.live.particles": 5})
+    m = make_mapper("slam", cfg, np.random.default_rng(0))
+    log, _ = make_log(n=60)
+    for s, o in zip(log.scans, log.odom_xyyaw, strict=True):
+        m.update(Odometry(s.stamp_s, Pose2D(*o)), s)
+    walls, version = (m.grid().data == 100).sum(), m.map_version
+    odom = Odometry(9.0, Pose2D(*log.odom_xyyaw[-1]))
+    found = Pose2D(0.4, -0.2, 1.0)
+    m.relocalise(found, odom)
+    assert m.map_version > version and (m.grid().data == 100).sum() == walls
+    assert np.allclose(m.filter.poses, [0.4, -0.2, 1.0])
+    ahead = Odometry(9.1, odom.pose.compose(Pose2D(0.1, 0.0, 0.0)))
+    now = m.update(ahead, None)  # odometry since then moves the pose found
+    want = found.compose(Pose2D(0.1, 0.0, 0.0))
+    assert (now.x_m, now.y_m, now.yaw_rad) == pytest.approx((want.x_m, want.y_m, want.yaw_rad))
+    assert len(m.filter.trajectory()) == m.filter.steps + 1

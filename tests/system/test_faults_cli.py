@@ -91,31 +91,57 @@ def test_every_preset_runs_to_the_end_with_every_output(tmp_path: Path, preset: 
         assert any(x["extra"]["brain"].startswith("skipped") for x in fr)
 
 
-def test_a_kidnap_from_a_file_is_declared_a_lost_map_and_the_robot_moves_on(
-    tmp_path: Path,
-) -> None:
+KIDNAP = "version: 1\nfaults:\n  - {kind: kidnap, at_s: 12, distance_m: 0.8, direction_deg: 180, turn_deg: 25}\n"
+
+
+def kidnapped(tmp_path: Path, *config: str) -> tuple[subprocess.CompletedProcess[str], Path]:
     f = tmp_path / "kidnap.yaml"
-    f.write_text(
-        "version: 1\nfaults:\n"
-        "  - {kind: kidnap, at_s: 12, distance_m: 0.8, direction_deg: 180, turn_deg: 25}\n"
-    )
+    f.write_text(KIDNAP)
     out = tmp_path / "k"
     p = run("run", "--seed", "2", "--time", "30", "--faults", str(f), "--out", str(out),
-            cwd=tmp_path)  # fmt: skip
+            *config, cwd=tmp_path)  # fmt: skip
     assert p.returncode == 0, p.stderr
+    return p, out
+
+
+def moves_within_5_s(out: Path, after_s: float) -> bool:
+    moving = [x["t_s"] for x in frames(out) if x["t_s"] > after_s and abs(x["velocity"][1]) > 0.1]
+    return bool(moving) and moving[0] - after_s <= 5.0
+
+
+def test_a_kidnapped_robot_re_localises_in_its_map_and_moves_on(tmp_path: Path) -> None:
+    p, out = kidnapped(tmp_path)
+    assert "re-localised in the same map" in p.stdout and "map lost" not in p.stdout
+    rec = json.loads((out / "run.json").read_text())
+    assert rec["faults"]["maps_lost"] == [] and rec["measures"]["maps_lost"] == 0
+    [r] = rec["faults"]["relocalisations"]
+    assert r["accepted"] and 12.0 < r["started_s"] < 17.0 < r["t_s"] < r["started_s"] + 14.0
+    assert r["turned_deg"] >= 355.0
+    assert r["error_m"] < 0.1 and r["error_deg"] < 3.0  # judged against the truth
+    assert rec["measures"]["relocalised"] == 1 and rec["measures"]["violations"] == 0
+    turning = [x for x in frames(out) if r["started_s"] < x["t_s"] < r["t_s"] - 0.5]
+    assert turning and all(x["status"] == "scanning" for x in turning)
+    assert moves_within_5_s(out, r["t_s"])
+
+
+def test_a_kidnap_without_re_localisation_is_declared_a_lost_map_and_the_robot_moves_on(
+    tmp_path: Path,
+) -> None:
+    cfg = tmp_path / "noreloc.yaml"
+    cfg.write_text("recovery: {reloc_enabled: false}\n")
+    p, out = kidnapped(tmp_path, "--config", str(cfg))
     assert "map lost at" in p.stdout and "a new map was started" in p.stdout
     rec = json.loads((out / "run.json").read_text())
     lost = rec["faults"]["maps_lost"]
     assert len(lost) == 1 and 12.0 < lost[0]["t_s"] < 17.0
     assert "the map is lost" in lost[0]["reason"]
-    assert rec["measures"]["maps_lost"] == 1
+    assert rec["measures"]["maps_lost"] == 1 and rec["faults"]["relocalisations"] == []
     fr = frames(out)
     states = [(x["t_s"], x["safety_state"]["state"]) for x in fr]
     assert any(s == "map_lost" for _, s in states)
     back = [t for t, s in states if t > lost[0]["t_s"] and s not in ("map_lost", "map_suspect")]
     assert back and back[0] - lost[0]["t_s"] <= 5.0
-    moving = [x["t_s"] for x in fr if x["t_s"] > lost[0]["t_s"] and abs(x["velocity"][1]) > 0.1]
-    assert moving and moving[0] - lost[0]["t_s"] <= 5.0
+    assert moves_within_5_s(out, lost[0]["t_s"])
 
 
 @pytest.mark.parametrize(
@@ -123,9 +149,17 @@ def test_a_kidnap_from_a_file_is_declared_a_lost_map_and_the_robot_moves_on(
     [
         ("kidnapp", "--faults: unknown preset 'kidnapp' (did you mean 'kidnap'?)"),
         ("missing.yaml", "missing.yaml: cannot read fault file"),
+        ("bad.yaml", "bad.yaml: faults[0].bumper: Input should be 'left', 'center' or 'right'"),
+        ("late.yaml", "late.yaml: faults[0]: to_frac must be above from_frac"),
     ],
 )
 def test_a_bad_faults_option_is_one_line_and_exit_2(tmp_path: Path, arg: str, message: str) -> None:
+    (tmp_path / "bad.yaml").write_text(
+        "version: 1\nfaults:\n  - {kind: stuck_bumper, at_s: 5, bumper: back}\n"
+    )
+    (tmp_path / "late.yaml").write_text(
+        "version: 1\nfaults:\n  - {kind: nan_burst, at_s: 1, from_frac: 0.5, to_frac: 0.2}\n"
+    )
     p = run("run", "--seed", "1", "--time", "5", "--faults", arg, "--out", str(tmp_path / "x"),
             cwd=tmp_path)  # fmt: skip
     assert p.returncode == 2

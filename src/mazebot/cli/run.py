@@ -178,6 +178,12 @@ def execute(
         if f.get("preset"):
             starts = sum(1 for n in f["log"] if n["phase"] == "start")
             console.print(f"faults {f['preset']}: {starts} injected (run.json 'faults' lists them)")
+        for r in f.get("relocalisations", []):
+            if r["accepted"]:
+                console.print(
+                    f"pose lost at {r['started_s']:.1f} s, re-localised in the same map at "
+                    f"{r['t_s']:.1f} s ({r['reason'].removeprefix('re-localised: ')})"
+                )
         for lost in f.get("maps_lost", []):
             console.print(
                 f"map lost at {lost['t_s']:.1f} s: {lost['reason']}; a new map was started"

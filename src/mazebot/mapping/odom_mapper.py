@@ -82,8 +82,16 @@ class OdomMapper(_PoseMapper):
 
     name: ClassVar[str] = "odom"
 
+    def __init__(self, config: MapperConfig, laser: LaserConfig, rng: np.random.Generator) -> None:
+        super().__init__(config, laser, rng)
+        self._fix = Pose2D()  # map ← odometry, moved by `relocalise`
+
     def update(self, odom: Odometry, scan: LaserScan | None, truth: Pose2D | None = None) -> Pose2D:
-        return self._integrate(odom.pose, scan)
+        return self._integrate(self._fix.compose(odom.pose), scan)
+
+    def relocalise(self, pose: Pose2D, odom: Odometry) -> None:
+        """From now on the pose at odometry `odom` is `pose` (`mazebot.relocalise`)."""
+        self._fix = pose.compose(odom.pose.inverse())
 
 
 class TruthMapper(_PoseMapper):

@@ -25,7 +25,8 @@ from mazebot.msgs import BumperEvent, LaserScan, Odometry, Pose2D
 from mazebot.sim.faults import FaultEvent, FaultSchedule
 from mazebot.sim.simulator import SimStep, Simulator
 
-KIDNAP_CLEARANCE_M = 0.08  # beyond the footprint where a kidnapped robot is put down
+KIDNAP_CLEARANCE_M = 0.30  # the edge clear of every surface where a kidnapped robot lands:
+# outside the 0.25 m speed-rule band, since no brain can know a wall beside it that it never saw
 
 
 class FaultInjector:

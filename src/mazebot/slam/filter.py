@@ -229,6 +229,19 @@ class ParticleFilter:
             )  # fmt: skip
         self.map_version += 1
 
+    def relocalise(self, pose: Pose2D, odom_pose: Pose2D) -> None:
+        """Every particle takes the best one's map and `pose`, as at odometry `odom_pose` (a
+        pose found by re-localisation: the next scan is matched from there)."""
+        parents = np.full(self.n, self.best, dtype=np.int64)
+        self.pool.resample(parents)
+        self.poses = np.tile(np.array([pose.x_m, pose.y_m, pose.yaw_rad]), (self.n, 1))
+        self.logw = np.zeros(self.n)
+        self.path_score = np.zeros(self.n)
+        self.hist_poses.append(self.poses.copy())
+        self.hist_parent.append(parents)
+        self.last_odom = odom_pose
+        self.map_version += 1
+
     def trajectory(self) -> np.ndarray:
         """The best particle's pose at every processed scan, shape (steps + 1, 3); row 0 = start."""
         j = self.best

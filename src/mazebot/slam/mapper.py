@@ -42,6 +42,12 @@ class SlamMapper:
             return odom.pose
         return pf.best_pose().compose(odom.pose.relative_to(pf.last_odom))
 
+    def relocalise(self, pose: Pose2D, odom: Odometry) -> None:
+        """From now on the pose at odometry `odom` is `pose` (`mazebot.relocalise`): every
+        particle takes the best one's map and this pose."""
+        if self.filter is not None:
+            self.filter.relocalise(pose, odom.pose)
+
     def grid(self) -> OccupancyGrid:
         return self._empty if self.filter is None else self.filter.grid()
 
