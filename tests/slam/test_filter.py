@@ -102,42 +102,37 @@ def test_trajectory_is_the_best_particles_history(synthetic_log) -> None:
 
 def test_heading_scan_finds_a_heading_far_outside_the_climbers_reach() -> None:
     from mazebot.slam.beams import prepare
-    from mazebot.slam.matcher import _heading_scan, evaluate
+    from mazebot.slam.matcher import _heading_scan, evaluate, match_scan
 
     cfg = FilterConfig(particles=1, map_extent_m=40.0)
     pf = ParticleFilter(cfg, np.random.default_rng(0), Pose2D())
     true = Pose2D(1.0, 1.0, 0.0)
     assert pf.step(Pose2D(), scan_at(true, 0.0))
     b = prepare(scan_at(true, 1.0), cfg)
-    p = pf.pool
-    args = (p.tables[0], p.cells, p.res, p.origin_m, p.tile)
-    beams = (pf.mount, b.match_x, b.match_y, b.free_x, b.free_y, pf._prm)
+    maps, scan, prm = pf.pool.maps(), match_scan(pf.mount, b), pf.match_params
     prior = np.array([0.0, 0.0, math.radians(-12.0)])  # odometry 12° off
     bound = np.array([0.1, 0.1, math.radians(20.0)])
-    a = _heading_scan(*args, prior, *beams, 0.01, np.zeros(3), bound)
+    a = _heading_scan(maps, 0, prior, scan, prm, 0.01, np.zeros(3), bound)
     assert abs(math.degrees(a)) < 0.6
     # ... where the score at the odometry heading is poor: the case the rescue is for
-    poor, _l, _n = evaluate(*args, *prior, *beams)
-    good, _l, _n = evaluate(*args, 0.0, 0.0, 0.0, *beams)
+    poor, _l, _n = evaluate(maps, 0, *prior, scan, prm)
+    good, _l, _n = evaluate(maps, 0, 0.0, 0.0, 0.0, scan, prm)
     assert poor < 0.5 * len(b.match_x) < good
 
 
 def test_point_to_line_scores_beams_between_mapped_points_as_on_the_wall() -> None:
     from mazebot.slam.beams import prepare
-    from mazebot.slam.matcher import evaluate
+    from mazebot.slam.matcher import evaluate, match_scan
 
     cfg = FilterConfig(particles=1, map_extent_m=40.0)
     pf = ParticleFilter(cfg, np.random.default_rng(0), Pose2D())
     assert pf.step(Pose2D(), scan_at(Pose2D(1.0, 1.0, 0.0), 0.0))
     # a scan from 2 cm further on: its endpoints fall between the mapped mean hit points
     b = prepare(scan_at(Pose2D(1.02, 1.0, 0.0), 1.0), cfg)
-    p = pf.pool
     scores = []
-    for line in (0.0, 1.0):
-        prm = pf._prm.copy()
-        prm[6] = line
-        s, _l, n = evaluate(p.tables[0], p.cells, p.res, p.origin_m, p.tile, 0.02, 0.0, 0.0,
-                            pf.mount, b.match_x, b.match_y, b.free_x, b.free_y, prm)  # fmt: skip
+    for line in (False, True):
+        prm = pf.match_params._replace(point_to_line=line)
+        s, _l, n = evaluate(pf.pool.maps(), 0, 0.02, 0.0, 0.0, match_scan(pf.mount, b), prm)
         scores.append(s / n)
     point, line = scores
     assert line > point and line > 0.9

@@ -23,14 +23,14 @@ COMPILE_NOTE = "compiling numba kernels (once after install or update, ~30 s of 
 def _representatives() -> list[Any]:
     """One kernel per area a default run compiles: simulator, SLAM, planning, views, bound,
     the governor's obstacle memory."""
-    from mazebot.eval.explorable import _first_view
+    from mazebot.eval.explorable import first_view
     from mazebot.explore.dijkstra import dijkstra
-    from mazebot.explore.nbv_plan import _view_gains
+    from mazebot.explore.nbv_plan import view_gains
     from mazebot.obstacle_memory import grid_nearest_along
     from mazebot.sim.physics import advance
     from mazebot.slam.matcher import match_all
 
-    return [advance, match_all, dijkstra, _view_gains, _first_view, grid_nearest_along]
+    return [advance, match_all, dijkstra, view_gains, first_view, grid_nearest_along]
 
 
 def kernels_cold() -> bool:

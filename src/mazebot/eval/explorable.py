@@ -107,7 +107,7 @@ def _dijkstra16(mask: np.ndarray, starts: np.ndarray, res: float) -> np.ndarray:
 
 
 @numba.njit(cache=True)
-def _first_view(
+def first_view(
     opaque: np.ndarray, travel: np.ndarray, res: float, range_m: float, rays: int, stride: int
 ) -> np.ndarray:  # pragma: no cover
     """For every cell, the least travel of a reachable pose whose rays reach the cell (one pose
@@ -187,7 +187,7 @@ def explorable_cells(
         starts = np.array([[sr, sc]])
     travel = _dijkstra16(reachable, starts.astype(np.int64), res_m) / _KNIGHT_RATIO
     opaque = sd_m < 0.75 * res_m  # walls thinner than a cell still stop the rays
-    first = _first_view(opaque, travel, res_m, range_m, RAYS, POSE_STRIDE)
+    first = first_view(opaque, travel, res_m, range_m, RAYS, POSE_STRIDE)
     counted = (sd_m >= margin_m) & np.isfinite(first)
     return Explorable(reachable, travel, first, counted)
 

@@ -161,7 +161,7 @@ def _ray_gains(
 
 
 @numba.njit(cache=True)
-def _view_gains(
+def view_gains(
     state: np.ndarray, cand: np.ndarray, rays: int, n_steps: int, min_steps: int, step: float
 ) -> np.ndarray:  # pragma: no cover
     out = np.zeros(cand.shape[0])
@@ -246,7 +246,7 @@ def plan_views(
     views: list[View] = []
     if len(cand):
         n_steps, min_steps, step = _steps(p, res)
-        gains = _view_gains(state, cand.astype(np.int64), p.rays, n_steps, min_steps, step)
+        gains = view_gains(state, cand.astype(np.int64), p.rays, n_steps, min_steps, step)
         t = travel[cand[:, 0], cand[:, 1]]
         score = gains * np.exp(-p.decay_per_s * (t + p.look_s))
         cx = xs[cand[:, 1]]

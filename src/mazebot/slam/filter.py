@@ -23,58 +23,17 @@ import math
 import numba as nb
 import numpy as np
 
+from mazebot.angles import wrap_angle
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import LaserScan, Pose2D
 from mazebot.slam.beams import Beams, prepare
 from mazebot.slam.config import FilterConfig
-from mazebot.slam.matcher import match_all
+from mazebot.slam.matcher import Hypotheses, climb_steps, match_all, match_params, match_scan
+from mazebot.slam.pose_rows import compose_rows
 from mazebot.slam.raycast import integrate
 from mazebot.slam.tilemap import TilePool, render
 
 INTEGRATE_CHUNK = 8  # particles per map-update batch
-
-
-def _compose(p: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Row-wise p ⊕ d for arrays of (x, y, yaw)."""
-    c, s = np.cos(p[:, 2]), np.sin(p[:, 2])
-    out = np.empty_like(p)
-    out[:, 0] = p[:, 0] + c * d[:, 0] - s * d[:, 1]
-    out[:, 1] = p[:, 1] + s * d[:, 0] + c * d[:, 1]
-    out[:, 2] = (p[:, 2] + d[:, 2] + np.pi) % (2 * np.pi) - np.pi
-    return out
-
-
-def matcher_prm(cfg: FilterConfig) -> np.ndarray:
-    """The `prm` vector of `matcher.evaluate` for these settings."""
-    return np.array(
-        [
-            cfg.occ_threshold,
-            cfg.sigma_score_m**2,
-            cfg.sigma_lik_m**2,
-            cfg.null_lik,
-            cfg.yaw_starts,
-            cfg.yaw_start_step_rad,
-            1.0 if cfg.point_to_line else 0.0,
-        ]
-    )
-
-
-def matcher_steps(cfg: FilterConfig, n_beams: int, lattice: bool) -> np.ndarray:
-    """The `steps` vector of `matcher.match_all` for a scan of `n_beams` matching beams."""
-    return np.array(
-        [
-            cfg.lstep_m,
-            cfg.astep_rad,
-            cfg.match_levels,
-            cfg.min_score_frac * n_beams,
-            cfg.lattice_m,
-            cfg.lattice_rad,
-            cfg.likelihood_gain,
-            1.0 if lattice else 0.0,
-            cfg.rescue_score_frac,
-            cfg.rescue_yaw_step_rad,
-        ]
-    )
 
 
 def motion_sigma(cfg: FilterConfig, delta: np.ndarray) -> np.ndarray:
@@ -119,7 +78,7 @@ class ParticleFilter:
         self.map_version = 0
         self._grid: OccupancyGrid | None = None
         self._grid_version = -1
-        self._prm = matcher_prm(cfg)
+        self.match_params = match_params(cfg)
 
     @property
     def steps(self) -> int:
@@ -166,24 +125,25 @@ class ParticleFilter:
         cfg, n = self.cfg, self.n
         sig = motion_sigma(cfg, delta)
         noisy = delta[None, :] + sig[None, :] * self.rng.standard_normal((n, 3))
-        predicted = _compose(self.poses, noisy)
-        prior = _compose(self.poses, np.repeat(delta[None, :], n, axis=0))
+        predicted = compose_rows(self.poses, noisy)
+        prior = compose_rows(self.poses, np.repeat(delta[None, :], n, axis=0))
         sxy = max(sig[0], sig[1])
         sigma = np.repeat(np.array([[sxy, sxy, sig[2]]]), n, axis=0)
         normals = self.rng.standard_normal((n, 3))
         n_beams = len(beams.match_x)
         if n_beams >= 3:
-            steps = matcher_steps(cfg, n_beams, cfg.proposal == "gaussian")
+            hyp = Hypotheses(
+                prior if cfg.match_from == "odometry" else predicted, prior, sigma, normals,
+                cfg.odometry_weight / sigma,
+                np.maximum(cfg.max_correction_sigma * sigma, np.abs(predicted - prior) + 1e-9),
+            )  # fmt: skip
             poses, dlogw, _scores = match_all(
-                self.pool.tables, self.pool.cells, self.pool.res, self.pool.origin_m,
-                self.pool.tile, prior if cfg.match_from == "odometry" else predicted, prior, self.mount, beams.match_x, beams.match_y,
-                beams.free_x, beams.free_y, self._prm, steps, sigma, normals,
-                cfg.odometry_weight / sigma, np.maximum(cfg.max_correction_sigma * sigma,
-                np.abs(predicted - prior) + 1e-9),
+                self.pool.maps(), hyp, match_scan(self.mount, beams), self.match_params,
+                climb_steps(cfg, n_beams, cfg.proposal == "gaussian"),
             )  # fmt: skip
         else:  # nothing to match against: odometry only, weights unchanged
             poses, dlogw = predicted, np.zeros(n)
-        poses[:, 2] = (poses[:, 2] + np.pi) % (2 * np.pi) - np.pi
+        poses[:, 2] = wrap_angle(poses[:, 2])
         self.poses = poses
         self.logw += dlogw
         self.path_score += dlogw

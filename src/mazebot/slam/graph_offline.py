@@ -36,16 +36,18 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
+from mazebot.angles import wrap_angle
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Pose2D
 from mazebot.slam.beams import Beams, prepare
 from mazebot.slam.config import FilterConfig
 from mazebot.slam.correlative import polish, search
-from mazebot.slam.filter import _compose, matcher_prm, matcher_steps, motion_sigma
+from mazebot.slam.filter import motion_sigma
 from mazebot.slam.graph_config import GraphConfig
 from mazebot.slam.log import RecordedLog, odometry_at
-from mazebot.slam.matcher import match_all
-from mazebot.slam.offline import SlamResult, _relative, refine_against
+from mazebot.slam.matcher import Hypotheses, climb_steps, match_all, match_params, match_scan
+from mazebot.slam.offline import SlamResult, refine_against
+from mazebot.slam.pose_rows import compose_one, compose_rows, relative_one, relative_rows
 from mazebot.slam.posegraph import PoseGraph
 from mazebot.slam.raycast import integrate
 from mazebot.slam.submaps import Submap, SubmapStore, ray_ends
@@ -61,20 +63,12 @@ class GraphProgress:
     map_bytes: int = 0
 
 
-def _rel1(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return _relative(a[None], b[None])[0]
-
-
-def _comp1(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return _compose(a[None], b[None])[0]
-
-
 class _FrontEnd:
     """Scan-to-submap matching of each node (one hypothesis of the filter's matcher)."""
 
     def __init__(self, cfg: FilterConfig, g: GraphConfig, store: SubmapStore, mount) -> None:
         self.cfg, self.g, self.store, self.mount = cfg, g, store, mount
-        self.prm = matcher_prm(cfg)
+        self.prm = match_params(cfg)
 
     def match(self, pred: np.ndarray, delta: np.ndarray, beams: Beams) -> np.ndarray:
         sm = self.store.matching
@@ -85,14 +79,14 @@ class _FrontEnd:
         sig = motion_sigma(cfg, delta)
         sxy = max(sig[0], sig[1])
         sigma = np.array([[sxy, sxy, sig[2]]])
+        hyp = Hypotheses(pred[None], pred[None], sigma, np.zeros((1, 3)),
+                         self.g.odometry_weight / sigma, cfg.max_correction_sigma * sigma)  # fmt: skip
         out, _dlogw, _sc = match_all(
-            p.tables[sm.slot : sm.slot + 1], p.cells, p.res, p.origin_m, p.tile, pred[None],
-            pred[None], self.mount, beams.match_x, beams.match_y, beams.free_x, beams.free_y,
-            self.prm, matcher_steps(cfg, n_beams, False), sigma, np.zeros((1, 3)),
-            self.g.odometry_weight / sigma, cfg.max_correction_sigma * sigma,
+            p.maps(p.tables[sm.slot : sm.slot + 1]), hyp, match_scan(self.mount, beams), self.prm,
+            climb_steps(cfg, n_beams, False),
         )  # fmt: skip
         r = out[0].copy()
-        r[2] = (r[2] + np.pi) % (2 * np.pi) - np.pi
+        r[2] = wrap_angle(r[2])
         return r
 
 
@@ -140,7 +134,7 @@ class _Closer:
             win_m = min(g.loop_window_m + grow, g.loop_window_max_m)
             win_rad = min(g.loop_window_rad + 0.1 * grow, g.loop_window_max_rad)
             ga = self.graph.estimate(sm.anchor)
-            centre = _comp1(ga, np.array([*sm.centre_in_anchor, 0.0]))
+            centre = compose_one(ga, np.array([*sm.centre_in_anchor, 0.0]))
             dist = float(np.hypot(*(centre[:2] - est[:2])))
             if dist <= g.loop_search_radius_m + win_m:
                 cands.append((dist, sm.index, win_m, win_rad, ga, sm))
@@ -148,7 +142,7 @@ class _Closer:
         nearest = sorted(cands, key=lambda c: c[:2])[: g.loop_max_candidates]
         for _d, _i, win_m, win_rad, ga, sm in nearest:
             # the node's estimate in the submap's (local) frame
-            start = _comp1(sm.anchor_local, _rel1(ga, est))
+            start = compose_one(sm.anchor_local, relative_one(ga, est))
             pose, score = search(
                 self.store.stack(sm), sm.field_origin[0], sm.field_origin[1], self.res, start,
                 qx, qy, int(round(win_m / self.res)), win_rad,
@@ -158,7 +152,7 @@ class _Closer:
                 continue
             pose, _s = polish(sm.field, sm.field_origin[0], sm.field_origin[1], self.res, pose,
                               qx, qy, 0.5 * self.res, 0.5 * g.loop_angle_step_rad, 4)  # fmt: skip
-            self.graph.add_closure(sm.anchor, node, _rel1(sm.anchor_local, pose), score)
+            self.graph.add_closure(sm.anchor, node, relative_one(sm.anchor_local, pose), score)
             self.tied[sm.index] = node
             added += 1
         return added
@@ -204,7 +198,7 @@ def run_log_graph(
     for i, scan in enumerate(scans):
         if usable[i]:
             if node_scan:
-                d = _rel1(odom[node_scan[-1]], odom[i])
+                d = relative_one(odom[node_scan[-1]], odom[i])
                 due = np.hypot(d[0], d[1]) >= g.node_linear_m or abs(d[2]) >= g.node_angular_rad
             else:
                 d, due = np.zeros(3), True
@@ -216,9 +210,9 @@ def run_log_graph(
                     local.append(np.zeros(3))
                     graph.add_node(np.zeros(3))
                 else:
-                    pred = _comp1(local[-1], d)
+                    pred = compose_one(local[-1], d)
                     pose = front.match(pred, d, beams)
-                    motion = _rel1(local[-1], pose)
+                    motion = relative_one(local[-1], pose)
                     local.append(pose)
                     graph.add_node(graph.predict(motion), motion)
                     closer.travelled(motion)
@@ -247,12 +241,12 @@ def run_log_graph(
         _fold(pool, node_poses[k], prepare(scans[i], cfg), m)
     ref = np.array(node_scan)[np.maximum(node_of_scan, 0)]
     kref = np.maximum(node_of_scan, 0)
-    rel = _relative(odom[ref], odom)
-    poses = _compose(node_poses[kref], rel)
+    rel = relative_rows(odom[ref], odom)
+    poses = compose_rows(node_poses[kref], rel)
     processed = np.zeros(len(scans), dtype=bool)
     processed[node_scan] = True
     if g.refine_scans:
-        poses = refine_against(cfg, pool, pool.tables[0], m, matcher_prm(cfg), scans, poses,
+        poses = refine_against(cfg, pool, 0, m, match_params(cfg), scans, poses,
                                np.arange(len(scans)), rel)  # fmt: skip
     data, tx0, ty0 = render(pool.tables[0], pool.cells, pool.tile, cfg.occ_threshold)
     span = pool.tile * pool.res

@@ -8,7 +8,7 @@ to the nearest such mean point:
 * score      = Σ exp(−d² / 2σ_s²)               (what the hill climber maximises)
 * likelihood = Σ −d² / 2σ_l²,  or `null_lik` for a beam without a match  (log, per beam)
 
-With `point_to_line` (prm[6]), `d` is instead the distance to the line through the two nearest
+With `point_to_line`, `d` is instead the distance to the line through the two nearest
 mean points (a beam may slide along a wall, as in point-to-plane ICP).
 
 `match_all` climbs from each particle's predicted pose in ±x, ±y, ±yaw steps, halving the steps
@@ -19,14 +19,101 @@ from the best heading of a scan over the whole yaw box, and the better result ke
 lattice around the optimum times the motion prior (the improved proposal of Grisetti et al.
 2007); the particle's log weight gains log Σ of that lattice. Particles are matched in
 parallel threads (read-only maps; results do not depend on the thread count).
+
+Arguments travel in named bundles, each built in one function: `TileMaps` (the pool's maps,
+`TilePool.maps()`), `MatchScan` (`match_scan`: the laser mount and one scan's matching beams),
+`MatchParams` (`match_params`), `ClimbSteps` (`climb_steps`) and, for `match_all`, the
+per-particle `Hypotheses`. A kernel that works on one particle's map takes the bundle and the
+row of its table.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
+
+from mazebot.slam.beams import Beams
+from mazebot.slam.config import FilterConfig
+from mazebot.slam.tilemap import HITS, SUMX, SUMY, VISITS
+
+
+class MatchScan(NamedTuple):
+    """One scan as the matcher takes it: the laser mount in the base frame (x, y, yaw) and the
+    matching beams' endpoints and one-cell-back points in the laser frame, m."""
+
+    mount: np.ndarray
+    match_x: np.ndarray
+    match_y: np.ndarray
+    free_x: np.ndarray
+    free_y: np.ndarray
+
+
+class MatchParams(NamedTuple):
+    """How a pose is scored (see the module docstring)."""
+
+    occ_threshold: float
+    sigma_score_sq_m2: float
+    sigma_lik_sq_m2: float
+    null_lik: float
+    yaw_starts: int  # the climber first tries ±1 … ±yaw_starts headings of yaw_start_step_rad
+    yaw_start_step_rad: float
+    point_to_line: bool
+
+
+class ClimbSteps(NamedTuple):
+    """How the climber moves and what `match_all` does with its result."""
+
+    lstep_m: float
+    astep_rad: float
+    levels: int  # halvings of the steps before the climb stops
+    min_score: float  # below: matching failed, keep the odometry sample
+    lattice_m: float
+    lattice_rad: float
+    likelihood_gain: float
+    use_lattice: bool  # draw from the improved proposal (else keep the optimum)
+    rescue_score_frac: float  # a climb scoring below frac × beams is retried ...
+    rescue_yaw_step_rad: float  # ... from the best heading on a grid of this step
+
+
+class Hypotheses(NamedTuple):
+    """Per particle (rows, shape (n, 3) each, x y yaw): where the climb starts, the odometry
+    prediction (prior), the motion model's σ, standard normal draws for the proposal, the
+    prior's weight inside the climb (odometry_weight / σ; 0: none) and the correction box."""
+
+    start: np.ndarray
+    prior: np.ndarray
+    sigma: np.ndarray
+    normals: np.ndarray
+    isig: np.ndarray
+    bound: np.ndarray
+
+
+def match_scan(mount: np.ndarray, beams: Beams) -> MatchScan:
+    return MatchScan(
+        np.asarray(mount, dtype=np.float64), beams.match_x, beams.match_y, beams.free_x,
+        beams.free_y,
+    )  # fmt: skip
+
+
+def match_params(cfg: FilterConfig) -> MatchParams:
+    return MatchParams(
+        float(cfg.occ_threshold), float(cfg.sigma_score_m**2), float(cfg.sigma_lik_m**2),
+        float(cfg.null_lik), int(cfg.yaw_starts), float(cfg.yaw_start_step_rad),
+        bool(cfg.point_to_line),
+    )  # fmt: skip
+
+
+def climb_steps(cfg: FilterConfig, n_beams: int, lattice: bool) -> ClimbSteps:
+    """The climber's settings for a scan of `n_beams` matching beams."""
+    return ClimbSteps(
+        float(cfg.lstep_m), float(cfg.astep_rad), int(cfg.match_levels),
+        float(cfg.min_score_frac * n_beams), float(cfg.lattice_m), float(cfg.lattice_rad),
+        float(cfg.likelihood_gain), bool(lattice), float(cfg.rescue_score_frac),
+        float(cfg.rescue_yaw_step_rad),
+    )  # fmt: skip
 
 
 @nb.njit(cache=True, inline="always")
@@ -41,13 +128,13 @@ def _cell(table, cells, gx, gy, shift, side):  # pragma: no cover - numba
 
 
 @nb.njit(cache=True)
-def evaluate(
-    table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm
-):  # pragma: no cover
-    """(score, log-likelihood, matched beams) of one pose; prm = occ, σ_s², σ_l², null_lik,
-    yaw_starts, yaw_start_step_rad (for the climber), point_to_line (1 = on)."""
-    occ, s2s, s2l, null_lik = prm[0], prm[1], prm[2], prm[3]
-    line = prm[6]
+def evaluate(maps, row, x, y, a, scan, prm):  # pragma: no cover - numba
+    """(score, log-likelihood, matched beams) of pose (x, y, a) on the map of table `row`."""
+    table, cells = maps.tables[row], maps.cells
+    res, origin, tile = maps.res_m, maps.origin_m, maps.tile_cells
+    mount, bx, by, fx, fy = scan.mount, scan.match_x, scan.match_y, scan.free_x, scan.free_y
+    occ, null_lik = prm.occ_threshold, prm.null_lik
+    s2s, s2l = prm.sigma_score_sq_m2, prm.sigma_lik_sq_m2
     side = table.shape[0]
     shift = 0
     while (1 << shift) < tile:
@@ -93,26 +180,26 @@ def evaluate(
                         continue
                 iy = cy & mask
                 ix = cx & mask
-                v = cells[t, iy, ix, 0]
-                h = cells[t, iy, ix, 1]
+                v = cells[t, iy, ix, VISITS]
+                h = cells[t, iy, ix, HITS]
                 if v <= 0.0 or h <= occ * v:
                     continue
                 ft = ht0 if same and fsame else _cell(table, cells, hx + dx, hy + dy, shift, side)
                 if ft >= 0:
                     fiy = (hy + dy) & mask
                     fix = (hx + dx) & mask
-                    fv = cells[ft, fiy, fix, 0]
-                    if fv > 0.0 and cells[ft, fiy, fix, 1] > occ * fv:
+                    fv = cells[ft, fiy, fix, VISITS]
+                    if fv > 0.0 and cells[ft, fiy, fix, HITS] > occ * fv:
                         continue
-                mx = origin + (cx + 0.5) * res + cells[t, iy, ix, 2] / h
-                my = origin + (cy + 0.5) * res + cells[t, iy, ix, 3] / h
+                mx = origin + (cx + 0.5) * res + cells[t, iy, ix, SUMX] / h
+                my = origin + (cy + 0.5) * res + cells[t, iy, ix, SUMY] / h
                 d2 = (ex - mx) * (ex - mx) + (ey - my) * (ey - my)
                 if d2 < best:
                     best2, m2x, m2y = best, m1x, m1y
                     best, m1x, m1y = d2, mx, my
                 elif d2 < best2:
                     best2, m2x, m2y = d2, mx, my
-        if best < 1e17 and best2 < 1e17 and line > 0.5:
+        if best < 1e17 and best2 < 1e17 and prm.point_to_line:
             # point-to-line: the distance to the wall through the two nearest mean points
             ux = m2x - m1x
             uy = m2y - m1y
@@ -154,49 +241,30 @@ def _penalty(x, y, a, prior, isig):  # pragma: no cover - numba
 
 
 @nb.njit(cache=True)
-def _climb(
-    table,
-    cells,
-    res,
-    origin,
-    tile,
-    pose,
-    mount,
-    bx,
-    by,
-    fx,
-    fy,
-    prm,
-    lstep,
-    astep,
-    levels,
-    prior,
-    isig,
-    bound,
-):  # pragma: no cover
-    """Hill-climb score − ½ Σ ((pose − prior) · isig)² (isig = 0: no odometry prior), never
-    leaving the box |pose − prior| ≤ bound (per axis; inf: no box)."""
+def _climb(maps, row, pose, scan, prm, steps, prior, isig, bound):  # pragma: no cover - numba
+    """Hill-climb score − ½ Σ ((pose − prior) · isig)² (isig = 0: no odometry prior) on the
+    map of table `row`, never leaving the box |pose − prior| ≤ bound (per axis; inf: no box)."""
     x, y, a = pose[0], pose[1], pose[2]
-    best, _l, _n = evaluate(table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm)
+    best, _l, _n = evaluate(maps, row, x, y, a, scan, prm)
     best -= _penalty(x, y, a, prior, isig)
     # a coarse search over the heading first: far beams only match near the right heading
-    nstart = int(prm[4])
+    nstart = prm.yaw_starts
     a0 = a
     for k in range(-nstart, nstart + 1):
         if k == 0:
             continue
-        ca = a0 + k * prm[5]
+        ca = a0 + k * prm.yaw_start_step_rad
         if abs(ca - prior[2]) > bound[2]:
             continue
-        sc, _l, _n = evaluate(table, cells, res, origin, tile, x, y, ca, mount, bx, by, fx, fy, prm)
+        sc, _l, _n = evaluate(maps, row, x, y, ca, scan, prm)
         sc -= _penalty(x, y, ca, prior, isig)
         if sc > best:
             best = sc
             a = ca
     lvl = 0
-    ls = lstep
-    asz = astep
-    while lvl < levels:
+    ls = steps.lstep_m
+    asz = steps.astep_rad
+    while lvl < steps.levels:
         bs = best
         bx_, by_, ba_ = x, y, a
         for m in range(6):
@@ -207,9 +275,7 @@ def _climb(
                 or abs(ca - prior[2]) > bound[2]
             ):
                 continue
-            sc, _l, _n = evaluate(
-                table, cells, res, origin, tile, cx, cy, ca, mount, bx, by, fx, fy, prm
-            )
+            sc, _l, _n = evaluate(maps, row, cx, cy, ca, scan, prm)
             sc -= _penalty(cx, cy, ca, prior, isig)
             if sc > bs:
                 bs = sc
@@ -225,9 +291,7 @@ def _climb(
 
 
 @nb.njit(cache=True)
-def _heading_scan(
-    table, cells, res, origin, tile, prior, mount, bx, by, fx, fy, prm, step, isig, bound
-):  # pragma: no cover - numba
+def _heading_scan(maps, row, prior, scan, prm, step, isig, bound):  # pragma: no cover - numba
     """The best heading (by penalised score) on a grid of `step` over the yaw box, at the
     odometry prediction's position: a wide start for the climber after a poor match."""
     half = bound[2]
@@ -236,9 +300,7 @@ def _heading_scan(
     best_a = prior[2]
     for i in range(-k, k + 1):
         ca = prior[2] + i * step
-        sc, _l, _n = evaluate(
-            table, cells, res, origin, tile, prior[0], prior[1], ca, mount, bx, by, fx, fy, prm
-        )
+        sc, _l, _n = evaluate(maps, row, prior[0], prior[1], ca, scan, prm)
         sc -= _penalty(prior[0], prior[1], ca, prior, isig)
         if sc > best:
             best = sc
@@ -247,90 +309,43 @@ def _heading_scan(
 
 
 @nb.njit(cache=True, parallel=True)
-def match_all(
-    tables,
-    cells,
-    res,
-    origin,
-    tile,
-    predicted,
-    prior,
-    mount,
-    bx,
-    by,
-    fx,
-    fy,
-    prm,
-    steps,
-    sigma,
-    normals,
-    isig,
-    bound,
-):  # pragma: no cover - numba
-    """Match every particle; returns (poses (N,3), log-weight increments (N,), scores (N,)).
+def match_all(maps, hyp, scan, prm, steps):  # pragma: no cover - numba
+    """Match particle p (0 … n − 1) on the map of table p from hyp.start[p]; returns (poses
+    (n,3), log-weight increments (n,), scores (n,)).
 
-    steps = lstep_m, astep_rad, levels, min_score, lattice_m, lattice_rad, gain, use_lattice,
-    rescue_score_frac, rescue_yaw_step_rad (a poor match, score < frac × beams, is tried again
-    from the best heading of a scan over the whole yaw box);
-    prior (N,3) is each particle's odometry prediction and sigma (N,3) its motion-model σ
-    (x, y, yaw), the Gaussian prior of the lattice; isig (N,3) = odometry_weight / σ weighs the
-    same prior inside the climb (0: none) and bound (N,3) boxes it in (max_correction_sigma × σ); normals (N,3) are standard normal draws for the proposal.
+    A poor match (score < rescue_score_frac × beams) is tried again from the best heading of a
+    scan over the whole yaw box. hyp.prior is each particle's odometry prediction and
+    hyp.sigma its motion-model σ, the Gaussian prior of the lattice; hyp.isig weighs the same
+    prior inside the climb and hyp.bound boxes it in; hyp.normals are the proposal's draws.
     """
-    n = predicted.shape[0]
+    n = hyp.start.shape[0]
     out = np.empty((n, 3))
     dlogw = np.empty(n)
     scores = np.empty(n)
-    lstep, astep, levels, min_score = steps[0], steps[1], int(steps[2]), steps[3]
-    dl, da, gain, use_lattice = steps[4], steps[5], steps[6], steps[7]
-    rescue_frac, rescue_step = steps[8], steps[9]
+    dl, da, gain = steps.lattice_m, steps.lattice_rad, steps.likelihood_gain
+    prior, sigma = hyp.prior, hyp.sigma
     for p in nb.prange(n):  # particles are independent: one per thread
-        table = tables[p]
-        x, y, a, sc = _climb(
-            table,
-            cells,
-            res,
-            origin,
-            tile,
-            predicted[p],
-            mount,
-            bx,
-            by,
-            fx,
-            fy,
-            prm,
-            lstep,
-            astep,
-            levels,
-            prior[p],
-            isig[p],
-            bound[p],
-        )
-        if sc < rescue_frac * bx.shape[0]:  # poor match (a fast turn, a gap): widen the search
+        x, y, a, sc = _climb(maps, p, hyp.start[p], scan, prm, steps, prior[p], hyp.isig[p],
+                             hyp.bound[p])  # fmt: skip
+        if sc < steps.rescue_score_frac * scan.match_x.shape[0]:
+            # poor match (a fast turn, a gap): widen the search
             start = np.empty(3)
             start[0], start[1] = prior[p, 0], prior[p, 1]
-            start[2] = _heading_scan(
-                table, cells, res, origin, tile, prior[p], mount, bx, by, fx, fy, prm,
-                rescue_step, isig[p], bound[p],
-            )  # fmt: skip
-            x2, y2, a2, sc2 = _climb(
-                table, cells, res, origin, tile, start, mount, bx, by, fx, fy, prm, lstep,
-                astep, levels, prior[p], isig[p], bound[p],
-            )  # fmt: skip
+            start[2] = _heading_scan(maps, p, prior[p], scan, prm, steps.rescue_yaw_step_rad,
+                                     hyp.isig[p], hyp.bound[p])  # fmt: skip
+            x2, y2, a2, sc2 = _climb(maps, p, start, scan, prm, steps, prior[p], hyp.isig[p],
+                                     hyp.bound[p])  # fmt: skip
             if sc2 > sc:
                 x, y, a, sc = x2, y2, a2, sc2
         scores[p] = sc
-        if sc < min_score:  # matching failed: keep the odometry sample
-            x, y, a = predicted[p, 0], predicted[p, 1], predicted[p, 2]
-            _s, lk, _n = evaluate(
-                table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm
-            )
+        if sc < steps.min_score:  # matching failed: keep the odometry sample
+            x, y, a = hyp.start[p, 0], hyp.start[p, 1], hyp.start[p, 2]
+            _s, lk, _n = evaluate(maps, p, x, y, a, scan, prm)
             out[p, 0], out[p, 1], out[p, 2] = x, y, a
             dlogw[p] = gain * lk
             continue
-        if use_lattice < 0.5:
-            _s, lk, _n = evaluate(
-                table, cells, res, origin, tile, x, y, a, mount, bx, by, fx, fy, prm
-            )
+        if not steps.use_lattice:
+            _s, lk, _n = evaluate(maps, p, x, y, a, scan, prm)
             out[p, 0], out[p, 1], out[p, 2] = x, y, a
             dlogw[p] = gain * lk
             continue
@@ -344,9 +359,7 @@ def match_all(
                     px = x + i * dl
                     py = y + j * dl
                     pa = a + q * da
-                    _s, lk, _n = evaluate(
-                        table, cells, res, origin, tile, px, py, pa, mount, bx, by, fx, fy, prm
-                    )
+                    _s, lk, _n = evaluate(maps, p, px, py, pa, scan, prm)
                     ex = (px - prior[p, 0]) / sigma[p, 0]
                     ey = (py - prior[p, 1]) / sigma[p, 1]
                     ea = (pa - prior[p, 2]) / sigma[p, 2]
@@ -374,7 +387,7 @@ def match_all(
         l11 = math.sqrt(max(cov[1, 1] - l10 * l10, 1e-12))
         l21 = (cov[2, 1] - l20 * l10) / l11
         l22 = math.sqrt(max(cov[2, 2] - l20 * l20 - l21 * l21, 1e-12))
-        z = normals[p]
+        z = hyp.normals[p]
         out[p, 0] = mu[0] + l00 * z[0]
         out[p, 1] = mu[1] + l10 * z[0] + l11 * z[1]
         out[p, 2] = mu[2] + l20 * z[0] + l21 * z[1] + l22 * z[2]
@@ -382,34 +395,13 @@ def match_all(
 
 
 @nb.njit(cache=True)
-def refine(
-    table,
-    cells,
-    res,
-    origin,
-    tile,
-    pose,
-    mount,
-    bx,
-    by,
-    fx,
-    fy,
-    prm,
-    lstep,
-    astep,
-    levels,
-    min_score,
-    isig,
-):  # pragma: no cover
-    """Match one scan against one (final) map from `pose`, penalised by ½ Σ ((· − pose) ·
-    isig)² (isig = 0: pure matching); returns the pose and whether the match was good enough
-    (score ≥ min_score) to replace it."""
-    x, y, a, sc = _climb(
-        table, cells, res, origin, tile, pose, mount, bx, by, fx, fy, prm, lstep, astep, levels,
-        pose, isig, np.full(3, np.inf),
-    )  # fmt: skip
+def refine(maps, row, pose, scan, prm, steps, isig):  # pragma: no cover - numba
+    """Match one scan against the map of table `row` from `pose`, penalised by ½ Σ ((· − pose)
+    · isig)² (isig = 0: pure matching); returns the pose and whether the match was good enough
+    (score ≥ steps.min_score) to replace it."""
+    x, y, a, sc = _climb(maps, row, pose, scan, prm, steps, pose, isig, np.full(3, np.inf))
     out = np.empty(3)
-    ok = sc >= min_score
+    ok = sc >= steps.min_score
     if ok:
         out[0], out[1], out[2] = x, y, a
     else:

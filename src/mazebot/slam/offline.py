@@ -23,9 +23,11 @@ from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Pose2D
 from mazebot.slam.beams import prepare
 from mazebot.slam.config import FilterConfig
-from mazebot.slam.filter import ParticleFilter, _compose
+from mazebot.slam.filter import ParticleFilter
 from mazebot.slam.log import RecordedLog, odometry_at
-from mazebot.slam.matcher import refine
+from mazebot.slam.matcher import MatchParams, climb_steps, match_scan, refine
+from mazebot.slam.pose_rows import compose_one, compose_rows, relative_one, relative_rows
+from mazebot.slam.tilemap import TilePool
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -43,17 +45,6 @@ class SlamResult:
     loops: np.ndarray = field(default_factory=lambda: np.zeros((0, 5)))
 
 
-def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise a⁻¹ ⊕ b."""
-    c, s = np.cos(a[:, 2]), np.sin(a[:, 2])
-    dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
-    out = np.empty_like(a)
-    out[:, 0] = c * dx + s * dy
-    out[:, 1] = -s * dx + c * dy
-    out[:, 2] = (b[:, 2] - a[:, 2] + np.pi) % (2 * np.pi) - np.pi
-    return out
-
-
 def refine_poses(
     pf: ParticleFilter, scans, poses: np.ndarray, todo: np.ndarray, since: np.ndarray
 ) -> np.ndarray:
@@ -61,14 +52,22 @@ def refine_poses(
     the odometry prior of `refine_odometry_weight`: σ from the motion model applied to the
     odometry `since` (n,3) the last processed scan."""
     return refine_against(
-        pf.cfg, pf.pool, pf.pool.tables[pf.best], pf.mount, pf._prm, scans, poses, todo, since
+        pf.cfg, pf.pool, pf.best, pf.mount, pf.match_params, scans, poses, todo, since
     )
 
 
 def refine_against(
-    cfg: FilterConfig, pool, table, mount, prm, scans, poses: np.ndarray, todo, since: np.ndarray
+    cfg: FilterConfig,
+    pool: TilePool,
+    row: int,
+    mount: np.ndarray,
+    prm: MatchParams,
+    scans,
+    poses: np.ndarray,
+    todo,
+    since: np.ndarray,
 ) -> np.ndarray:
-    """`refine_poses` against any one map (`table` of tile ids in `pool`)."""
+    """`refine_poses` against any one map (table `row` of `pool`)."""
     out = poses.copy()
     trans = np.hypot(since[:, 0], since[:, 1])
     rot = np.abs(since[:, 2])
@@ -81,9 +80,8 @@ def refine_against(
             continue
         isig = np.array([w / s_xy[i], w / s_xy[i], w / s_a[i]])
         out[i], _ok = refine(
-            table, pool.cells, pool.res, pool.origin_m, pool.tile, poses[i], mount, b.match_x,
-            b.match_y, b.free_x, b.free_y, prm, cfg.lstep_m, cfg.astep_rad, cfg.match_levels,
-            cfg.min_score_frac * len(b.match_x), isig,
+            pool.maps(), row, poses[i], match_scan(mount, b), prm,
+            climb_steps(cfg, len(b.match_x), False), isig,
         )  # fmt: skip
     return out
 
@@ -104,17 +102,16 @@ class _Tracker:
         if abs(d[0]) + abs(d[1]) < 1e-3 and abs(d[2]) < 1e-3:
             return d
         pf, cfg, pool = self.pf, self.pf.cfg, self.pf.pool
-        pred = _compose(self.pose[None], d[None])[0]
+        pred = compose_one(self.pose, d)
         b = prepare(scan, cfg)
         if len(b.match_x) < 3:
             self.pose = pred
             return d
         new, _ok = refine(
-            pool.tables[pf.best], pool.cells, pool.res, pool.origin_m, pool.tile, pred, pf.mount,
-            b.match_x, b.match_y, b.free_x, b.free_y, pf._prm, cfg.lstep_m, cfg.astep_rad,
-            cfg.match_levels, cfg.min_score_frac * len(b.match_x), np.zeros(3),
+            pool.maps(), pf.best, pred, match_scan(pf.mount, b), pf.match_params,
+            climb_steps(cfg, len(b.match_x), False), np.zeros(3),
         )  # fmt: skip
-        out = _relative(self.pose[None], new[None])[0]
+        out = relative_one(self.pose, new)
         self.pose = new
         return out
 
@@ -149,10 +146,10 @@ def run_log(
     for i, scan in enumerate(scans):
         if usable[i]:
             if prev is not None:
-                d = _relative(odom[prev][None], odom[i][None])[0]
+                d = relative_one(odom[prev], odom[i])
                 if tracker is not None and pf.last_odom is not None:
                     d = tracker.step(d, scan)
-                vodom[i] = _compose(vodom[prev][None], d[None])[0]
+                vodom[i] = compose_one(vodom[prev], d)
             prev = i
             if pf.step(Pose2D(*vodom[i]), scan):
                 processed[i] = True
@@ -162,7 +159,7 @@ def run_log(
             elif pf.last_odom is None:
                 empty += 1
         elif prev is not None:
-            vodom[i] = _compose(vodom[prev][None], _relative(odom[prev][None], odom[i][None]))[0]
+            vodom[i] = compose_one(vodom[prev], relative_one(odom[prev], odom[i]))
         step_of_scan[i] = len(step_scan) - 1
         if progress is not None and (i % 50 == 0 or i == len(scans) - 1):
             progress(i + 1, len(scans), pf)
@@ -175,8 +172,8 @@ def run_log(
     if step_scan:
         k = np.maximum(step_of_scan, 0)
         ref = np.array(step_scan)[k]
-        rel = _relative(vodom[ref], vodom)
-        poses = _compose(traj[k], rel)
+        rel = relative_rows(vodom[ref], vodom)
+        poses = compose_rows(traj[k], rel)
         if cfg.refine != "none":
             todo = np.flatnonzero(
                 ~processed if cfg.refine == "skipped" else np.ones(len(scans), bool)

@@ -22,6 +22,7 @@ import numpy as np
 
 from mazebot.slam.beams import Beams
 from mazebot.slam.correlative import likelihood_field, precompute
+from mazebot.slam.pose_rows import relative_one
 from mazebot.slam.raycast import integrate
 from mazebot.slam.tilemap import TilePool, render
 
@@ -37,14 +38,6 @@ class Submap:
     centre_in_anchor: np.ndarray | None = None  # (x, y) of the centre, anchor frame
     field: np.ndarray | None = None  # uint8 likelihood field (rows = y)
     field_origin: tuple[float, float] = (0.0, 0.0)  # lower-left corner, local frame, m
-
-
-def _relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    c, s = np.cos(a[2]), np.sin(a[2])
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    return np.array(
-        [c * dx + s * dy, -s * dx + c * dy, (b[2] - a[2] + np.pi) % (2 * np.pi) - np.pi]
-    )
 
 
 def ray_ends(pose: np.ndarray, beams: Beams, mount: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -130,7 +123,7 @@ class SubmapStore:
         sm.anchor = sm.nodes[mid]
         sm.anchor_local = sm.local_poses[mid]
         xy = np.array(sm.local_poses)[:, :2].mean(axis=0)
-        sm.centre_in_anchor = _relative(sm.anchor_local, np.array([xy[0], xy[1], 0.0]))[:2]
+        sm.centre_in_anchor = relative_one(sm.anchor_local, np.array([xy[0], xy[1], 0.0]))[:2]
         # give the tiles back to the pool and the slot back to the store
         row = p.tables[sm.slot]
         ids = row[row >= 0]

@@ -10,16 +10,30 @@ mean hit point gives the matcher sub-cell precision.
 The table covers a square of ``extent_m`` centred on the map frame's origin (the start pose);
 writes outside it are dropped. The pool grows (by half) from Python before each batch of
 writes, sized by an upper bound on the tiles the batch can touch, so kernels never run out.
+The kernels that read the maps take them as one `TileMaps` bundle (`TilePool.maps()`) and index
+a cell's counters with `VISITS`, `HITS`, `SUMX`, `SUMY`.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
 
-VISITS, HITS, SUMX, SUMY = 0, 1, 2, 3
+VISITS, HITS, SUMX, SUMY = 0, 1, 2, 3  # the counters of a cell: cells[tile, iy, ix, k]
+
+
+class TileMaps(NamedTuple):
+    """The maps as read-only kernels take them: every particle's table (n, side, side) of tile
+    ids into `cells`, the cell size, the lower-left corner (both axes) and the tile side."""
+
+    tables: np.ndarray
+    cells: np.ndarray
+    res_m: float
+    origin_m: float
+    tile_cells: int
 
 
 class TilePool:
@@ -37,6 +51,12 @@ class TilePool:
         self.free = np.zeros(0, dtype=np.int32)
         self.top = np.zeros(1, dtype=np.int64)  # number of ids on the free stack
         self.reserve(1024)  # 16 MB at 32-cell tiles: no growth during a contest run
+
+    def maps(self, tables: np.ndarray | None = None) -> TileMaps:
+        """The bundle of the kernels (of `tables`, a subset of the tables, if given); build it
+        before each kernel call: resampling replaces the tables, `reserve` the cells."""
+        t = self.tables if tables is None else tables
+        return TileMaps(t, self.cells, self.res, float(self.origin_m), self.tile)
 
     @property
     def tiles_in_use(self) -> int:
