@@ -110,3 +110,18 @@ def test_runspec_time_is_an_override_of_the_config() -> None:
         RunSpec(random_world(0), time_s=-1.0)
     with pytest.raises(ConfigError, match="--time"):
         build_spec(None, 0, None, None, 0.0, None)
+
+
+def test_the_dashboard_draws_the_configs_robot_and_laser_mount(tmp_path: Path) -> None:
+    from mazebot.record.telemetry import header_record
+
+    cfg = _config(tmp_path, f"robot:\n  radius_m: {BIG_M}\nlaser:\n  mount_x_m: -0.05\n")
+    spec = build_spec(None, 0, "wander", "odom", 0.3, cfg)
+    sink = _Frames()
+    run_episode(spec, sinks=[sink])
+    header = header_record(sink.frames[0])
+    assert (header["robot_radius_m"], header["laser_mount_x_m"]) == (BIG_M, -0.05)
+    static = Path(__file__).parents[1] / "src/mazebot/monitor/static"
+    js = "\n".join(p.read_text() for p in static.glob("*.js"))
+    assert "0.178" not in js and "0.087" not in js  # no copy of the robot in the dashboard
+    assert "header?.robot_radius_m" in js and "header?.laser_mount_x_m" in js

@@ -191,6 +191,8 @@ class Episode:
             safety_state={"state": gov.state, "reason": gov.reason, **gov.telemetry},
             grid=d.grid,
             map_version=self.brain.map_version,
+            robot_radius_m=self.spec.config.robot.radius_m,
+            laser_mount_x_m=self.spec.config.laser.mount_x_m,
             true_pose_map=st.true_pose.relative_to(self.start),
             coverage=self.coverage,
             violation=st.violation,

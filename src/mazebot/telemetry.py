@@ -34,6 +34,8 @@ class Frame:
     safety_state: dict[str, Any]  # the governor's state (JSON-serialisable)
     grid: OccupancyGrid
     map_version: int
+    robot_radius_m: float  # the config's robot.radius_m (the dashboard draws the footprint)
+    laser_mount_x_m: float  # the config's laser.mount_x_m (where the dashboard's rays start)
     # simulation only
     true_pose_map: Pose2D | None = None  # the true pose expressed in the map frame
     coverage: float | None = None  # coverage so far (updated every 1 s of robot time)

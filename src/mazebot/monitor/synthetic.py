@@ -15,9 +15,11 @@ import numpy as np
 
 from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from mazebot.msgs import LaserScan, Pose2D, Twist
+from mazebot.sections import LaserConfig, RobotConfig
 from mazebot.telemetry import Frame
 
 TICK_S = 0.1
+ROBOT, LASER = RobotConfig(), LaserConfig()  # the built-in robot the frames describe
 BEAMS = 640
 
 
@@ -80,6 +82,8 @@ def synthetic_frames(
             safety_state={"state": "ok", "reason": "", "cap_mps": 0.25},
             grid=grid,
             map_version=version,
+            robot_radius_m=ROBOT.radius_m,
+            laser_mount_x_m=LASER.mount_x_m,
             true_pose_map=Pose2D(pose.x_m + 0.01, pose.y_m, pose.yaw_rad),
             coverage=min(1.0, k / max(n, 1)),
             violation=k == 40,

@@ -256,6 +256,8 @@ def header_record(frame: Frame, meta: dict[str, Any] | None = None) -> dict[str,
         "version": FORMAT_VERSION,
         "tick_s": frame.tick_s,
         "time_limit_s": frame.time_limit_s,
+        "robot_radius_m": frame.robot_radius_m,  # the dashboard draws the config's robot
+        "laser_mount_x_m": frame.laser_mount_x_m,
         "strategy": frame.strategy,
         "simulated": frame.true_pose_map is not None,
         "meta": meta or {},

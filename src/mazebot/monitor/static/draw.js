@@ -2,7 +2,7 @@
 // the map raster, the world-to-canvas view and all canvas drawing.
 
 import { S } from "./state.js";
-import { $, b64bytes, gridDirection, inflate, LASER_MOUNT_X_M, ROBOT_RADIUS_M } from "./util.js";
+import { $, b64bytes, gridDirection, inflate } from "./util.js";
 
 // ------------------------------------------------------------ map raster
 const mapLayer = document.createElement("canvas");
@@ -81,7 +81,8 @@ export function schedule() {
 }
 
 function drawRobot(ctx, T, pose, fill, stroke, dashed) {
-  const x = T.px(pose[0]), y = T.py(pose[1]), r = Math.max(ROBOT_RADIUS_M * T.scale, 4);
+  const radius = S.header?.robot_radius_m ?? 0; // the run's config (telemetry header)
+  const x = T.px(pose[0]), y = T.py(pose[1]), r = Math.max(radius * T.scale, 4);
   ctx.save();
   if (dashed) ctx.setLineDash([4, 3]);
   ctx.beginPath(); ctx.arc(x, y, r, 0, 2 * Math.PI);
@@ -163,8 +164,9 @@ function drawMap() {
   const pose = f.pose;
   if (S.scan && pose) {
     const sc = S.scan;
-    const lx = pose[0] + Math.cos(pose[2]) * LASER_MOUNT_X_M;
-    const ly = pose[1] + Math.sin(pose[2]) * LASER_MOUNT_X_M;
+    const mount = S.header?.laser_mount_x_m ?? 0; // the run's config (telemetry header)
+    const lx = pose[0] + Math.cos(pose[2]) * mount;
+    const ly = pose[1] + Math.sin(pose[2]) * mount;
     ctx.strokeStyle = "rgba(255, 77, 77, 0.35)"; ctx.lineWidth = 1;
     ctx.beginPath();
     const n = sc.ranges.length, step = Math.max(1, Math.floor(n / 64));

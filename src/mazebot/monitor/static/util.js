@@ -2,8 +2,6 @@
 // constants, decoding and small helpers.
 
 export const $ = (id) => document.getElementById(id);
-export const LASER_MOUNT_X_M = -0.087; // Kinect 0.087 m behind the base centre (DESIGN.md)
-export const ROBOT_RADIUS_M = 0.178;
 export const DIR_NAMES = ["E", "NE", "N", "NW", "W", "SW", "S", "SE"];
 
 // ------------------------------------------------------------ decoding
