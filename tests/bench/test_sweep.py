@@ -12,7 +12,12 @@ from mazebot.config import MazebotConfig
 
 
 def _jobs(tmp_path: Path):  # type: ignore[no-untyped-def]
-    data = {"worlds": ["random:1-3"], "strategies": ["wander", "wall"], "time": 30}
+    data = {
+        "worlds": ["random:1-3"],
+        "strategies": ["wander", "wall"],
+        "mappers": ["odom"],
+        "time": 30,
+    }
     return build_suite(data, "t", tmp_path, MazebotConfig()).jobs()
 
 

@@ -139,3 +139,63 @@ def test_ros_nodes_without_a_master_give_up(tmp_path: Path, node: str) -> None:
     # machine takes tens of seconds; the 5 s wait itself is timed in tests/ros/test_env.py)
     p = mazebot("ros", node, cwd=tmp_path, env={"ROS_MASTER_URI": uri}, timeout=150)
     assert_one_line_error(p, f"ROS_MASTER_URI={uri}", "roscore")
+
+
+def _carmen_log(path: Path, scans: int = 6) -> Path:
+    """A tiny CARMEN log: the robot creeps along x in a corridor 1 m wide."""
+    lines = []
+    for k in range(scans):
+        x, t = 0.05 * k, 0.2 * k
+        r = " ".join(["1.000"] * 181)
+        lines.append(f"ODOM {x:.3f} 0 0 0 0 0 {t:.3f} host {t:.3f}")
+        lines.append(f"FLASER 181 {r} {x:.3f} 0 0 {x:.3f} 0 0 {t:.3f} host {t:.3f}")
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_slam_out_naming_an_earlier_map_is_refused_unless_forced(tmp_path: Path) -> None:
+    log = _carmen_log(tmp_path / "corridor.log")
+    prev = tmp_path / "prev"
+    prev.mkdir()
+    (prev / "map.pgm").write_bytes(b"P5 1 1 255\n\x00")
+    (prev / "slam.json").write_text('{"mine": true}')
+    before = snapshot(prev)
+    p = mazebot("slam", log, "--out", prev, "--particles", "2", cwd=tmp_path)
+    assert_one_line_error(p, f"--out: {prev} already holds files (an earlier map?)", "--force")
+    assert snapshot(prev) == before
+    p = mazebot("slam", log, "--out", prev, "--particles", "2", "--quiet", "--force", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert '"mine"' not in (prev / "slam.json").read_text()
+
+
+GAZEBO_WORLD = """<?xml version='1.0'?><sdf version='1.6'><world name='default'>{}</world></sdf>"""
+
+
+def _box(name: str, x: float, y: float, sx: float, sy: float, yaw: float = 0.0,
+         static: int = 1) -> str:  # fmt: skip
+    return (
+        f"<model name='{name}'><static>{static}</static><pose>{x} {y} 0.25 0 0 {yaw}</pose>"
+        f"<link name='l'><collision name='c'><geometry><box><size>{sx} {sy} 0.5</size></box>"
+        "</geometry></collision></link></model>"
+    )
+
+
+def test_run_on_a_gazebo_world_says_what_the_import_left_out(tmp_path: Path) -> None:
+    walls = (
+        _box("wall_bottom", 0, -1.55, 4.2, 0.1) + _box("wall_top", 0, 1.55, 4.2, 0.1)
+        + _box("wall_left", -2.05, 0, 3.0, 0.1, 1.5707963267948966)
+        + _box("wall_right", 2.05, 0, 3.0, 0.1, 1.5707963267948966)
+    )  # fmt: skip
+    body = walls + _box("loose", 0.5, 0.25, 0.4, 0.2, static=0) + _box("far", 5.0, 0.0, 0.3, 0.3)
+    world = tmp_path / "small.world"
+    world.write_text(GAZEBO_WORLD.format(body))
+    p = mazebot("run", "--world", world, "--seed", "1", "--time", "2", "--strategy", "wander",
+                "--mapper", "odom", "--quiet", "--out", tmp_path / "o", cwd=tmp_path)  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    assert "Traceback" not in p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert lines == [
+        f"mazebot: warning: {world}: model 'loose': not static (Gazebo may move it); left out",
+        f"mazebot: warning: {world}: model 'far': outside the walls; left out",
+    ]
+    assert (tmp_path / "o" / "run.json").is_file()

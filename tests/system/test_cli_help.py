@@ -13,8 +13,8 @@ import pytest
 
 from mazebot.plugins import DEFAULT_STRATEGY, strategy_names
 
-COMMANDS = ["run", "slam", "monitor", "world random", "world import", "world show",
-            "ros explore", "ros sim", "ros files"]  # fmt: skip
+COMMANDS = ["run", "bench", "bound", "slam", "monitor", "world random", "world import",
+            "world show", "ros explore", "ros sim", "ros files"]  # fmt: skip
 
 
 def mazebot(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
@@ -66,4 +66,9 @@ def test_strategies_listed_from_the_registry(helps: dict[str, str]) -> None:
         assert " | ".join(strategy_names()) in row and "frontier" in row
         assert f"[default: ({DEFAULT_STRATEGY})]" in row
     (row,) = [r for r in helps["ros explore"].splitlines() if "--mapper" in r]
+    assert "[default: (slam)]" in row
+    # bench takes lists: every name, and the same defaults as run
+    (row,) = [r for r in helps["bench"].splitlines() if "--strategies" in r]
+    assert " | ".join(strategy_names()) in row and f"[default: ({DEFAULT_STRATEGY})]" in row
+    (row,) = [r for r in helps["bench"].splitlines() if "--mappers" in r]
     assert "[default: (slam)]" in row

@@ -7,8 +7,8 @@ overrides:
     worlds:                      # generators, files, folders; per-source seeds optional
       - random:1-20              # random maze N, run with seed N (as `mazebot run --seed N`)
       - {source: ../worlds/gazebo, seeds: 1-3}
-    strategies: [grid, wall, wander]
-    mappers: [truth, odom]
+    strategies: [nbv, grid, wall, wander]   # default: the default strategy (nbv), as `run`
+    mappers: [truth, odom]       # default: the default mapper (slam), as `run`
     seeds: 1                     # run seeds of file worlds without their own
     time: 480
     config: {safety: {...}}      # over the defaults (or over --config FILE)
@@ -99,7 +99,7 @@ def build_suite(
     labels: dict[str, str] | None = None,
 ) -> Suite:
     """Validate a suite mapping. Errors name `source: field`, or `labels[field]` (an option)."""
-    from mazebot.plugins import mapper_names, strategy_names
+    from mazebot.plugins import DEFAULT_MAPPER, DEFAULT_STRATEGY, mapper_names, strategy_names
 
     def at(name: str) -> str:
         return (labels or {}).get(name) or f"{source}: {name}"
@@ -142,9 +142,9 @@ def build_suite(
             else:
                 worlds.append((ref, tuple(seeds or default_seeds)))
     strategies = _names(
-        at("strategies"), data.get("strategies", ["wander"]), strategy_names(), "strategy"
+        at("strategies"), data.get("strategies", [DEFAULT_STRATEGY]), strategy_names(), "strategy"
     )
-    mappers = _names(at("mappers"), data.get("mappers", ["odom"]), mapper_names(), "mapper")
+    mappers = _names(at("mappers"), data.get("mappers", [DEFAULT_MAPPER]), mapper_names(), "mapper")
     suite = Suite("", tuple(worlds), strategies, mappers, float(time_s), dump_config(config))
     name = data.get("name") or f"sweep-{config_hash({'keys': [j.key for j in suite.jobs()]})[:8]}"
     return dataclasses.replace(suite, name=str(name))

@@ -15,16 +15,10 @@ from typing import Annotated, Any
 
 import typer
 from rich.console import Console
-from rich.progress import (
-    BarColumn,
-    MofNCompleteColumn,
-    Progress,
-    TextColumn,
-    TimeElapsedColumn,
-    TimeRemainingColumn,
-)
 
+from mazebot.cli.common import progress_bar
 from mazebot.errors import ConfigError
+from mazebot.plugins import DEFAULT_MAPPER, DEFAULT_STRATEGY, mapper_names, strategy_names
 
 console = Console(stderr=True)
 
@@ -59,21 +53,55 @@ def _backend(ray: str | None, jobs: int) -> Any:
 def register(app: typer.Typer) -> None:
     @app.command("bench")
     def bench_cmd(
-        suite: Annotated[Path | None, typer.Argument(help="suite file (YAML)")] = None,
+        suite: Annotated[
+            Path | None, typer.Argument(help="suite file (YAML)", show_default="none: options only")
+        ] = None,
         worlds: Annotated[
             list[str] | None,
-            typer.Option("--worlds", help="world source (repeatable): random:1-20, FILE, FOLDER"),
+            typer.Option(
+                "--worlds",
+                help="world source (repeatable): random:1-20, FILE, FOLDER",
+                show_default="random:1-20",
+            ),
         ] = None,
-        strategies: Annotated[str | None, typer.Option(help="e.g. grid,wall,wander")] = None,
-        mappers: Annotated[str | None, typer.Option(help="e.g. truth,odom,slam")] = None,
-        seeds: Annotated[str | None, typer.Option(help="run seeds of file worlds: 1-3")] = None,
-        time: Annotated[float | None, typer.Option("--time", help="robot s per run")] = None,
-        config: Annotated[Path | None, typer.Option(help="base YAML config")] = None,
-        jobs: Annotated[int | None, typer.Option(help="local workers (default: cores)")] = None,
+        strategies: Annotated[
+            str | None,
+            typer.Option(
+                help="comma-separated, of " + " | ".join(strategy_names()),
+                show_default=DEFAULT_STRATEGY,
+            ),
+        ] = None,
+        mappers: Annotated[
+            str | None,
+            typer.Option(
+                help="comma-separated, of " + " | ".join(mapper_names()),
+                show_default=DEFAULT_MAPPER,
+            ),
+        ] = None,
+        seeds: Annotated[
+            str | None, typer.Option(help="run seeds of file worlds: 1-3", show_default="1")
+        ] = None,
+        time: Annotated[
+            float | None,
+            typer.Option(
+                "--time", help="robot s per run", show_default="contest.time_limit_s, 480"
+            ),
+        ] = None,
+        config: Annotated[
+            Path | None, typer.Option(help="base YAML config", show_default="built-in settings")
+        ] = None,
+        jobs: Annotated[
+            int | None, typer.Option(help="local workers", show_default="the number of cores")
+        ] = None,
         ray: Annotated[
-            str | None, typer.Option(help="run on Ray: auto | local | HOST:PORT")
+            str | None,
+            typer.Option(
+                help="run on Ray: auto | local | HOST:PORT", show_default="off: the local pool"
+            ),
         ] = None,
-        out: Annotated[Path | None, typer.Option(help="output dir (bench/<suite name>)")] = None,
+        out: Annotated[
+            Path | None, typer.Option(help="output directory", show_default="bench/<suite name>")
+        ] = None,
         keep: Annotated[str, typer.Option(help="none | telemetry | maps | all")] = "none",
         retry_failed: Annotated[bool, typer.Option(help="rerun runs recorded as failed")] = False,
         worst: Annotated[int, typer.Option(help="summary pictures of the N worst runs")] = 4,
@@ -127,11 +155,9 @@ def run_sweep_cli(
     failed = sum(1 for r in p.rows.values() if r.get("status") != "ok")
     signal.signal(signal.SIGTERM, signal.default_int_handler)  # `kill` stops as Ctrl-C does
     try:
-        with Progress(
-            TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
-            TextColumn("failed {task.fields[failed]}"), TimeElapsedColumn(),
-            TextColumn("ETA"), TimeRemainingColumn(), console=console, disable=quiet,
-        ) as progress:  # fmt: skip
+        with progress_bar(
+            "[bold]{task.description}", "failed {task.fields[failed]}", console, quiet
+        ) as progress:
             task = progress.add_task("runs", total=len(jobs), completed=p.skipped, failed=failed)
 
             def on_row(row: dict[str, Any]) -> None:

@@ -20,15 +20,26 @@ def register(app: typer.Typer) -> None:
     @app.command("bound")
     def bound_cmd(
         world: Annotated[Path, typer.Argument(help="world file (.yaml or Gazebo .world)")],
-        start: Annotated[str | None, typer.Option(help="start pose 'x,y,yaw_deg'")] = None,
+        start: Annotated[
+            str | None,
+            typer.Option(
+                help="start pose 'x,y,yaw_deg'", show_default="the world's, else a seeded one"
+            ),
+        ] = None,
         seed: Annotated[int, typer.Option(help="seed of the start when the world has none")] = 0,
-        speed: Annotated[float, typer.Option(help="top speed, m/s")] = 0.25,
+        speed: Annotated[
+            float | None,
+            typer.Option(help="top speed, m/s", show_default="contest.max_speed_mps, 0.25"),
+        ] = None,
     ) -> None:
         """Print the lower bound on t95 / t99 for a world and a start."""
         from mazebot.cli.run import parse_start, resolve_world
         from mazebot.eval.explorable import PASSAGE_M, lower_bound
         from mazebot.eval.truth import GroundTruth
+        from mazebot.sections import ContestConfig
 
+        if speed is None:
+            speed = ContestConfig().max_speed_mps
         if not speed > 0:
             raise ConfigError(f"--speed: must be a positive speed in m/s, got {speed}")
         w = resolve_world(world, seed, parse_start(start))

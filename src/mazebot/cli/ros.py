@@ -106,7 +106,11 @@ def register(app: typer.Typer) -> None:
             raise ConfigError(f"--speed: must be a positive factor, got {speed}")
         argv = _ros_argv(ctx)
         cfg = load_config(config)
-        run_sim(resolve_world(world, seed, radius_m=cfg.robot.radius_m), cfg, seed, speed, argv)
+        notes: list[str] = []
+        w = resolve_world(world, seed, radius_m=cfg.robot.radius_m, notes=notes)
+        for note in notes:  # what the import of a Gazebo world left out or changed
+            typer.echo(f"mazebot: warning: {world}: {note}", err=True)
+        run_sim(w, cfg, seed, speed, argv)
 
     @ros_app.command("files")
     def files(

@@ -16,6 +16,7 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+from mazebot.cli.common import check_out_dir
 from mazebot.config import MazebotConfig, load_config, with_overrides
 from mazebot.errors import ConfigError
 from mazebot.msgs import Pose2D
@@ -100,36 +101,20 @@ def build_spec(
     config_path: Path | None,
     start: str | None = None,
     faults: str | None = None,
+    notes: list[str] | None = None,
 ) -> RunSpec:
+    """The run the options describe; a Gazebo world's import notes are appended to `notes`."""
     config: MazebotConfig = apply_faults(load_config(config_path), faults)
     seed = secrets.randbelow(2**31) if seed is None else seed
     strategy, mapper = check_names(strategy, mapper)
     config = apply_time(config, time_s)
-    world_ = resolve_world(world, seed, parse_start(start), config.robot.radius_m)
+    world_ = resolve_world(world, seed, parse_start(start), config.robot.radius_m, notes)
     return RunSpec(world_, config, strategy, mapper, seed)
 
 
 def default_out(seed: int) -> Path:
     stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
     return Path("runs") / f"{stamp}-{seed}"
-
-
-def check_out_dir(out: Path, force: bool) -> None:
-    """Refuse, before anything runs or is written, an --out that is a file or already holds an
-    earlier run (unless --force); create the directory."""
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out: {out} is a file; give a directory (a new one is created)")
-    if out.is_dir() and any(out.iterdir()) and not force:
-        raise ConfigError(
-            f"--out: {out} already holds files (an earlier run?); give a new directory, "
-            "or pass --force to overwrite"
-        )
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise ConfigError(
-            f"--out: cannot create {out} ({err.strerror or err}); give a writable directory"
-        ) from None
 
 
 def execute(
@@ -269,9 +254,12 @@ def register(app: typer.Typer) -> None:
         ] = None,
     ) -> None:
         """Explore a maze in the simulator and write the map and the measures."""
-        spec = build_spec(world, seed, strategy, mapper, time, config, start, faults)
+        notes: list[str] = []
+        spec = build_spec(world, seed, strategy, mapper, time, config, start, faults, notes)
         out_dir = out or default_out(spec.seed)
         check_out_dir(out_dir, force)
+        for note in notes:  # what the import of a Gazebo world left out or changed
+            typer.echo(f"mazebot: warning: {world}: {note}", err=True)
         sinks: list[Any] = []
         pace = 1.0 if realtime else 0.0
         if live:

@@ -99,19 +99,15 @@ def slam_cmd(
         help="No progress bar (the summary lines still print).",
         show_default="off",
     ),
+    force: bool = typer.Option(
+        False, "--force", help="Write into an --out directory that holds files.", show_default="off"
+    ),
 ) -> None:
     """Map a recorded log with mazebot's SLAM (particle filter or pose graph)."""
     from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
 
     from mazebot.atomic import atomic_write_bytes, atomic_write_text
+    from mazebot.cli.common import check_out_dir, progress_bar
     from mazebot.config import load_config, with_overrides
     from mazebot.msgs import Pose2D
     from mazebot.record.mapfile import write_map
@@ -130,23 +126,18 @@ def slam_cmd(
     use_graph = cfg.slam.backend == "graph"
     rel = load_relations(relations) if relations is not None else None
     log = read_log(file, scan_topic, odom_topic)
+    check_out_dir(out, force, "map")  # before the work: an earlier map is never overwritten
     console = Console(stderr=True)
     for w in log.warnings:
         console.print(f"mazebot: warning: {w}", markup=False, highlight=False, soft_wrap=True)
     mount = log.laser_pose or Pose2D(cfg.laser.mount_x_m, 0.0, 0.0)
-    progress = Progress(
-        TextColumn("[bold]slam[/] {task.fields[name]}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TextColumn(
-            "scans · {task.fields[steps]} updates · {task.fields[res]} "
-            + ("closures" if use_graph else "resamples")
-            + " · {task.fields[mb]} MB"
-        ),
-        TimeElapsedColumn(),
-        TimeRemainingColumn(),
-        console=console,
-        disable=quiet,
+    progress = progress_bar(
+        "[bold]slam[/] {task.fields[name]}",
+        "scans · {task.fields[steps]} updates · {task.fields[res]} "
+        + ("closures" if use_graph else "resamples")
+        + " · {task.fields[mb]} MB",
+        console,
+        quiet,
     )
     with progress:
         task = progress.add_task("slam", total=len(log.scans), name=file.name, steps=0, res=0, mb=0)
@@ -172,12 +163,6 @@ def slam_cmd(
     for w in result.warnings[len(log.warnings) :]:
         console.print(f"mazebot: warning: {w}", markup=False, highlight=False, soft_wrap=True)
     err = relation_error(rel, result.stamps_s, result.poses) if rel is not None else None
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        raise ConfigError(
-            f"{out}: --out: cannot create the directory ({e.strerror}); pick another"
-        ) from None
     write_map(result.grid, out)
     atomic_write_bytes(out / "map.png", _png(result.grid, result.loops))
     lines = [

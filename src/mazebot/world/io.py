@@ -298,13 +298,24 @@ def save_world(world: World, path: str | os.PathLike[str]) -> None:
 # ---------------------------------------------------------------- file -> World
 
 
+def load_world_noted(
+    path: str | os.PathLike[str], radius_m: float = ROBOT_RADIUS_M
+) -> tuple[World, tuple[str, ...]]:
+    """`load_world`, and the import's notes on what a Gazebo world lost or had changed (one
+    line each, as `mazebot world import` prints them; none for a YAML world)."""
+    if Path(str(path)).suffix.lower() in SDF_SUFFIXES:
+        from mazebot.world.sdf import import_sdf
+
+        imported = import_sdf(path, radius_m)
+        return imported.world, imported.notes
+    return load_world(path, radius_m), ()
+
+
 def load_world(path: str | os.PathLike[str], radius_m: float = ROBOT_RADIUS_M) -> World:
     """Load a world: a Gazebo SDF for `.world`/`.sdf` files, a version-1 YAML file otherwise."""
     source = str(path)
     if Path(source).suffix.lower() in SDF_SUFFIXES:
-        from mazebot.world.sdf import load_sdf
-
-        return load_sdf(path, radius_m)
+        return load_world_noted(path, radius_m)[0]
     text = read_text(source)
     try:
         data = yaml.safe_load(text)

@@ -35,16 +35,20 @@ def resolve_world(
     seed: int,
     start: Pose2D | None = None,
     radius_m: float = ROBOT_RADIUS_M,
+    notes: list[str] | None = None,
 ) -> World:
     """The world to run: a file (its start, or a seeded random start) or a seeded random maze,
-    checked for a robot of `radius_m` (the config's `robot.radius_m`)."""
-    from mazebot.world.io import load_world
+    checked for a robot of `radius_m` (the config's `robot.radius_m`). The notes of a Gazebo
+    world's import (what was left out or changed) are appended to `notes`, when given."""
+    from mazebot.world.io import load_world_noted
     from mazebot.world.random_maze import random_world
 
     if world_path is None:
         world = random_world(seed, radius_m=radius_m)
     else:
-        world = load_world(world_path, radius_m)
+        world, said = load_world_noted(world_path, radius_m)
+        if notes is not None:
+            notes.extend(said)
     if start is not None:
         from mazebot.world.footprint import start_problem
 
