@@ -2,10 +2,12 @@
 `mazebot bench`; and the soak.
 
     .venv/bin/python benchmarks/faults_bench.py [--presets none,veer,...] [--mazes 1-20]
-        [--seeds 1-3] [--chunk 5] [--jobs 2] [--time 480] [--out bench/faults]
+        [--seeds 1-3] [--chunk 5] [--jobs 2] [--time 480] [--strategy nbv] [--mapper slam]
+        [--faults-set first_s=1,all_gap_s=2] [--out bench/faults]
     .venv/bin/python benchmarks/faults_bench.py --report-only --out bench/faults
 
-One `mazebot bench` suite per preset (`config: {faults: {preset: P}}`, frontier + slam,
+One `mazebot bench` suite per preset (`config: {faults: {preset: P, ...--faults-set}}`, the
+default strategy (`mazebot.plugins.DEFAULT_STRATEGY`) + slam unless told,
 `--keep maps`: every run's outputs are written and checked here), run over the mazes in chunks
 of `--chunk`, preset after preset within a chunk, so a sweep stopped early still covers every
 preset on the same mazes. `mazebot bench` resumes: rerunning the command skips finished runs.
@@ -13,7 +15,8 @@ The soak is `--presets all --seeds 1-50 --out bench/faults-soak` (1,000 runs).
 
 Per preset: runs, crashes (bench rows `failed`), runs with a missing output, coverage, bumps
 and t95 against the fault-free runs of the same (maze, seed), violations, penetration, maps
-declared lost, and the recovery (`measures.fault_recovery_max_s`: robot time from the end of
+declared lost, re-localisations accepted / tried with the worst error of an accepted one against
+the truth (from each run's run.json `faults.relocalisations`), and the recovery (`measures.fault_recovery_max_s`: robot time from the end of
 each isolated fault until the base moves again). Prints Markdown for docs/benchmarks.md.
 """
 
@@ -31,19 +34,21 @@ from typing import Any
 
 from bench_common import parse_seeds
 from mazebot.atomic import atomic_write_text
+from mazebot.plugins import DEFAULT_STRATEGY
 
 PRESETS = "none,veer,dropout,ghosts,odom-jump,stuck-bumper,kidnap,lag,all"
 RUN_FILES = ("map.pgm", "map.yaml", "world.yaml", "run.json", "trajectory.csv", "summary.png")
 
 
-def suite_text(preset: str, mazes: list[int], seeds: str, time_s: float) -> str:
+def suite_text(preset: str, mazes: list[int], a: argparse.Namespace) -> str:
     worlds = ",".join(str(m) for m in mazes)
+    extra = "".join(f", {kv.split('=')[0]}: {kv.split('=')[1]}" for kv in a.faults_set if kv)
     return (
         f"name: faults-{preset}\n"
-        f"worlds:\n  - {{source: 'random:{worlds}', seeds: '{seeds}'}}\n"
-        "strategies: [frontier]\nmappers: [slam]\n"
-        f"time: {time_s:g}\n"
-        f"config: {{faults: {{preset: {preset}}}}}\n"
+        f"worlds:\n  - {{source: 'random:{worlds}', seeds: '{a.seeds}'}}\n"
+        f"strategies: [{a.strategy}]\nmappers: [{a.mapper}]\n"
+        f"time: {a.time:g}\n"
+        f"config: {{faults: {{preset: {preset}{extra}}}}}\n"
     )
 
 
@@ -51,7 +56,7 @@ def bench(preset: str, mazes: list[int], a: argparse.Namespace) -> None:
     out = a.out / preset
     out.mkdir(parents=True, exist_ok=True)
     suite = out / f"faults-{preset}.yaml"
-    suite.write_text(suite_text(preset, mazes, a.seeds, a.time))
+    suite.write_text(suite_text(preset, mazes, a))
     cmd = [sys.executable, "-m", "mazebot", "bench", str(suite), "--out", str(out),
            "--jobs", str(a.jobs), "--keep", "maps", "--worst", "0", "--quiet"]  # fmt: skip
     subprocess.run(cmd, check=False, env={**os.environ, "NUMBA_NUM_THREADS": "1"})
@@ -80,6 +85,22 @@ def outputs_missing(out: Path, n_runs: int) -> int:
     return n_runs - complete
 
 
+def relocalisations(out: Path) -> tuple[int, int, float | None]:
+    """(accepted, tried, worst error m of an accepted one judged against the truth) over the
+    runs' run.json files."""
+    ok = tried = 0
+    worst: float | None = None
+    runs = out / "runs"
+    for f in runs.glob("*/run.json") if runs.is_dir() else []:
+        for r in json.loads(f.read_text()).get("faults", {}).get("relocalisations", []):
+            tried += 1
+            if r["accepted"]:
+                ok += 1
+                if r.get("error_m") is not None:
+                    worst = max(worst or 0.0, float(r["error_m"]))
+    return ok, tried, worst
+
+
 def _med(xs: list[float], fmt: str = ".3f") -> str:
     return format(statistics.median(xs), fmt) if xs else "—"
 
@@ -99,8 +120,9 @@ def table(out: Path, presets: list[str]) -> tuple[str, dict[str, Any]]:
     head = (
         "| preset | runs | crashes / outputs missing | coverage median / worst | fault-free "
         "same runs | bumps median / worst | fault-free | t95 s median (reached) | fault-free "
-        "| violations | penetration max m | runs with a map lost | recovery worst s "
-        "(faults judged, > 5 s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "| violations | penetration max m | runs with a map lost | re-localised / tried (worst "
+        "error m) | recovery worst s (faults judged, > 5 s) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     )
     lines, summary = [head], {}
     for p in presets:
@@ -113,7 +135,8 @@ def table(out: Path, presets: list[str]) -> tuple[str, dict[str, Any]]:
         judged = sum(r.get("fault_recoveries", 0) for r in ok)
         late = sum(1 for x in rec if x > 5.0)
         reached = sum(1 for r in ok if r["t95_s"] is not None)
-        summary[p] = {"runs": len(rs), "crashes": len(rs) - len(ok)}
+        rok, rtried, rerr = relocalisations(out / p)
+        summary[p] = {"runs": len(rs), "crashes": len(rs) - len(ok), "relocalised": [rok, rtried]}
         lines.append(
             f"| {p} | {len(rs)} | {len(rs) - len(ok)} / {outputs_missing(out / p, len(rs))} "
             f"| {_med(cov)} / {min(cov, default=float('nan')):.3f} "
@@ -125,6 +148,7 @@ def table(out: Path, presets: list[str]) -> tuple[str, dict[str, Any]]:
             f"| {sum(r['violations'] for r in ok)} "
             f"| {max((r['max_penetration_m'] for r in ok), default=0.0):.3f} "
             f"| {sum(1 for r in ok if r.get('maps_lost'))} "
+            f"| {rok} / {rtried} ({'—' if rerr is None else format(rerr, '.3f')}) "
             f"| {max(rec, default=0.0):.1f} ({judged}, {late}) |"
         )
     return "\n".join(lines), summary
@@ -138,6 +162,12 @@ def main() -> None:
     ap.add_argument("--chunk", type=int, default=5, help="mazes per round over the presets")
     ap.add_argument("--time", type=float, default=480.0)
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--strategy", default=DEFAULT_STRATEGY)
+    ap.add_argument("--mapper", default="slam")
+    ap.add_argument(
+        "--faults-set", type=lambda t: t.split(","), default=[],
+        help="more fields of the faults: section, e.g. first_s=1,all_gap_s=2",
+    )  # fmt: skip
     ap.add_argument("--out", type=Path, default=Path("bench/faults"))
     ap.add_argument("--report-only", action="store_true")
     a = ap.parse_args()
