@@ -111,6 +111,12 @@ def test_no_map_or_no_returns_is_refused_with_the_reason() -> None:
     res = r.solve(Pose2D())
     assert not res.accepted and "distinct returns" in res.reason
     assert not r.active
+    far = Pose2D(30.0, 30.0, 0.0)  # the window holds no wall at all
+    r.start(0.0, Pose2D(), far, GroundTruth(DISTINCT, START).as_grid(size_m=80.0))
+    for odom, scan in turn(DISTINCT, Pose2D(1.9, 1.3, 0.4), Pose2D()):
+        r.add(scan, odom)
+    res = r.solve(Pose2D())
+    assert not res.accepted and "near a wall" in res.reason
 
 
 def test_the_turn_ends_when_complete_or_blocked() -> None:

@@ -151,6 +151,8 @@ class Relocaliser:
         res = grid.resolution_m
         field = likelihood_field(occupied, res, c.reloc_sigma_m)
         peaks = self._coarse_peaks(field, grid, qx, qy)
+        if not peaks:
+            return reject("no pose in the window puts a return near a wall")
         stack = precompute(field, 3)
         found = []  # (score, pose) of each peak refined within its coarse block
         for x, y, yaw in peaks:
