@@ -219,9 +219,12 @@ class Episode:
         )
 
     def _extra(self, brain: str) -> dict[str, Any]:
-        if self.faults is None and not self.brain.maps_lost:
+        relocs = self.brain.relocalisations
+        if self.faults is None and not self.brain.maps_lost and not relocs:
             return {}
         out: dict[str, Any] = {"brain": brain, "maps_lost": len(self.brain.maps_lost)}
+        if relocs:
+            out["relocalised"] = f"{sum(1 for r in relocs if r['accepted'])} of {len(relocs)}"
         if self.faults is not None:
             out["faults"] = self.faults.telemetry()
         return out

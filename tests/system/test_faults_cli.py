@@ -121,6 +121,7 @@ def test_a_kidnapped_robot_re_localises_in_its_map_and_moves_on(tmp_path: Path) 
     assert rec["measures"]["relocalised"] == 1 and rec["measures"]["violations"] == 0
     turning = [x for x in frames(out) if r["started_s"] < x["t_s"] < r["t_s"] - 0.5]
     assert turning and all(x["status"] == "scanning" for x in turning)
+    assert frames(out)[-1]["extra"]["relocalised"] == "1 of 1"  # the dashboard's Faults panel
     assert moves_within_5_s(out, r["t_s"])
 
 

@@ -111,7 +111,7 @@ export function renderPanels(f) {
   setText("safety-state", sf.state !== undefined ? String(sf.state) : "–");
   ss2.dataset.state = sf.state !== undefined ? String(sf.state) : "";
   kvTable("safety-table", sf, ["state"]);
-  // injected faults (simulation) and maps declared lost
+  // injected faults (simulation), maps declared lost, re-localisations (accepted of tried)
   const ex = f.extra || {};
   const fx = ex.faults;
   setText("faults-preset", fx ? String(fx.preset) : "none");
@@ -123,5 +123,6 @@ export function renderPanels(f) {
     });
   }
   if (ex.maps_lost) rows["maps lost"] = ex.maps_lost;
+  if (ex.relocalised) rows["re-localised"] = ex.relocalised;
   kvTable("faults-table", rows);
 }
