@@ -11,8 +11,9 @@ from mazebot.msgs import Pose2D
 from mazebot.slam.config import FilterConfig
 from mazebot.slam.correlative import likelihood_field, precompute, search
 from mazebot.slam.graph_config import GraphConfig
-from mazebot.slam.graph_offline import run_log_graph
+from mazebot.slam.graph_offline import _between_nodes, run_log_graph
 from mazebot.slam.log import RecordedLog
+from mazebot.slam.pose_rows import relative_rows
 
 CFG = FilterConfig()
 GRAPH = GraphConfig(
@@ -84,3 +85,41 @@ def test_the_search_reports_nothing_below_the_minimum_score() -> None:
         np.zeros(20), 5, 0.1, 0.05, 0.5,
     )  # fmt: skip
     assert score == -1.0 and np.allclose(pose, [1.0, 1.0, 0.0])
+
+
+def test_odometry_that_counts_the_wrong_way_is_overruled_by_the_scans() -> None:
+    """The robot drives a straight leg while its odometry counts the same distance backwards
+    (a sign fault, as in FR079); the scans show the truth."""
+    truth = path(200)
+    bad = range(127, 154)  # along the bottom wall, back toward the start
+    odom = [truth[0]]
+    for i in range(1, len(truth)):
+        d = truth[i].relative_to(truth[i - 1])
+        if i in bad:
+            d = Pose2D(-d.x_m, -d.y_m, d.yaw_rad)
+        odom.append(odom[-1].compose(d))
+    rng = np.random.default_rng(5)
+    scans = tuple(scan_at(p, 0.2 * i, 181, np.pi, 0.01, rng) for i, p in enumerate(truth))
+    xy = np.array([[p.x_m, p.y_m, p.yaw_rad] for p in odom])
+    log = RecordedLog("reversed", scans, 0.2 * np.arange(len(truth)), xy, Pose2D())
+    t = np.array([[p.x_m, p.y_m, p.yaw_rad] for p in truth])
+    on = run_log_graph(log, CFG, GRAPH, np.random.default_rng(0), Pose2D())
+    off = run_log_graph(
+        log, CFG, GRAPH.model_copy(update={"odometry_rescue": False}), np.random.default_rng(0),
+        Pose2D(),
+    )  # fmt: skip
+    assert _ate(on.poses, t) < 1.0 < 2.5 < _ate(off.poses, t)
+    assert any("odometry's translation overruled" in w for w in on.warnings)
+    assert not any("overruled" in w for w in off.warnings)
+
+
+def test_scans_between_nodes_follow_both_nodes() -> None:
+    # two nodes 0.25 m apart straight ahead; the odometry says the robot went 0.25 m back
+    nodes = np.array([[0.0, 0.0, 0.0], [0.25, 0.0, 0.2]])
+    odom = np.array([[0.0, 0.0, 0.0], [-0.125, 0.0, 0.1], [-0.25, 0.0, 0.2]])
+    stamps = np.array([0.0, 1.0, 2.0])
+    kref = np.array([0, 0, 1])
+    rel = relative_rows(odom[[0, 0, 2]], odom)
+    out = _between_nodes(nodes, np.array([0, 2]), kref, odom, stamps, rel)
+    assert np.allclose(out[[0, 2]], nodes)
+    assert np.allclose(out[1], [0.125, 0.0, 0.1], atol=0.01)

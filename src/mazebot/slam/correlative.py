@@ -11,7 +11,8 @@ pose, that maximises the sum of field values under the scan's points — exactly
 search would (ties aside), but pruning every block whose bound cannot beat the best score found
 so far or the minimum score asked for (depth-first, best child first, as in Hess et al. 2016).
 It returns the best pose and its score (mean field value per point, 0…1), or a score of −1 when
-nothing reaches the minimum.
+nothing reaches the minimum. `runner_up` repeats the search with a square around the best
+translation left out: how well the best pose is told apart from the rest of the window.
 """
 
 from __future__ import annotations
@@ -83,10 +84,25 @@ def _score(stack, lv, ix, iy, j, u, v):  # pragma: no cover - numba
 
 @nb.njit(cache=True)
 def search(
-    stack, origin_x, origin_y, res, start, qx, qy, window_cells, window_rad, angle_step, min_score
+    stack,
+    origin_x,
+    origin_y,
+    res,
+    start,
+    qx,
+    qy,
+    window_cells,
+    window_rad,
+    angle_step,
+    min_score,
+    ex_u=0,
+    ex_v=0,
+    ex_cells=-1,
 ):  # pragma: no cover - numba
     """Best (x, y, yaw) and its mean score for base-frame points (qx, qy) around `start`;
-    the field's cell (0, 0) has its lower-left corner at (origin_x, origin_y)."""
+    the field's cell (0, 0) has its lower-left corner at (origin_x, origin_y). With
+    `ex_cells` ≥ 0, translations within `ex_cells` (each axis) of the offset (ex_u, ex_v)
+    cells from `start` are left out (the runner-up search of `ambiguity`)."""
     levels = stack.shape[0]
     n = qx.shape[0]
     na = 2 * int(window_rad / angle_step) + 1
@@ -137,8 +153,17 @@ def search(
         if sc <= best:
             continue
         if lv == 0:
-            best, bj, bu, bv = sc, j, u, v
+            if ex_cells < 0 or abs(u - ex_u) > ex_cells or abs(v - ex_v) > ex_cells:
+                best, bj, bu, bv = sc, j, u, v
             continue
+        if (
+            ex_cells >= 0
+            and u >= ex_u - ex_cells
+            and v >= ex_v - ex_cells
+            and u + (1 << lv) - 1 <= ex_u + ex_cells
+            and v + (1 << lv) - 1 <= ex_v + ex_cells
+        ):
+            continue  # the whole block is left out
         half = 1 << (lv - 1)
         k = 0
         for du in range(2):
@@ -168,6 +193,35 @@ def search(
     out[1] = start[1] + bv * res
     out[2] = start[2] + (bj - k0) * angle_step
     return out, best / (255.0 * n)
+
+
+def runner_up(
+    stack: np.ndarray,
+    origin: tuple[float, float],
+    res: float,
+    start: np.ndarray,
+    qx: np.ndarray,
+    qy: np.ndarray,
+    window_cells: int,
+    window_rad: float,
+    angle_step: float,
+    best_pose: np.ndarray,
+    best_score: float,
+    ratio: float,
+    exclude_m: float,
+) -> float:
+    """The best score of the same search (`search`'s arguments) over the translations further
+    than `exclude_m` (each axis) from `best_pose`, when it reaches `ratio` × `best_score`; else
+    −1. A runner-up that close to the best is an ambiguous match: a corridor's walls fit
+    anywhere along it, a row of equal doors at each door."""
+    ex = int(round(exclude_m / res))
+    u = int(round((best_pose[0] - start[0]) / res))
+    v = int(round((best_pose[1] - start[1]) / res))
+    _pose, score = search(
+        stack, origin[0], origin[1], res, start, qx, qy, window_cells, window_rad, angle_step,
+        ratio * best_score, u, v, ex,
+    )  # fmt: skip
+    return float(score)
 
 
 @nb.njit(cache=True, inline="always")

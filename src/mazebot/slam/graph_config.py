@@ -32,6 +32,21 @@ class GraphConfig(BaseModel):
         description="weight of the odometry prior in the scan-to-submap match (as "
         "`slam.odometry_weight`), √score",
     )
+    odometry_rescue: bool = Field(
+        True,
+        description="a node whose match is poor (`slam.rescue_score_frac`) is matched again "
+        "as if the robot had stood still or driven the other way; the better good match wins",
+    )
+    rescue_of_recent: float = Field(
+        0.75,
+        ge=0,
+        le=1,
+        description="... also a match under this fraction of the median score of the last 20 "
+        "nodes counts as poor, 1",
+    )
+    rescue_gain: float = Field(
+        1.2, ge=1, description="a retry wins when its score is this many times the match's, 1"
+    )
     chain_sigma_m: float = Field(
         0.04, gt=0, description="σ of the scan-matched motion between consecutive nodes, m"
     )
@@ -94,6 +109,15 @@ class GraphConfig(BaseModel):
         gt=0,
         le=1,
         description="a closure needs at least this mean likelihood-field value per beam, 1",
+    )
+    loop_ambiguity_m: float = Field(
+        0.5,
+        ge=0,
+        description="a closure is ambiguous (dropped) when a pose further than this from the "
+        "best one scores at least `loop_ambiguity_ratio` of it (a corridor's aliasing), m",
+    )
+    loop_ambiguity_ratio: float = Field(
+        0.9, gt=0, le=1, description="see `loop_ambiguity_m`; 1 turns the check off, 1"
     )
     field_sigma_m: float = Field(
         0.08, gt=0, description="σ of the likelihood field the closure search scores on, m"

@@ -6,8 +6,10 @@
    odometry since the last node. It is matched (the particle filter's matcher, one hypothesis,
    odometry prior `graph.odometry_weight`, never further than `max_correction_sigma` σ of the
    motion model, heading rescue on a poor match) against the older active submap
-   (`submaps`), then folded into the active submaps. The matched motion between consecutive
-   nodes is a chain edge of the pose graph.
+   (`submaps`), then folded into the active submaps. A match still poor is retried as if the
+   odometry's translation were wrong (stood still, drove the other way: `odometry_rescue`;
+   FR079 has seconds of a robot reversing while its odometry counts forward). The matched
+   motion between consecutive nodes is a chain edge of the pose graph.
 2. **Loop closures.** Every `loop_every_nodes`-th node is searched (branch and bound,
    `correlative`) against each finished submap whose centre lies within
    `loop_search_radius_m` of the node's current estimate and that holds none of the node's
@@ -15,13 +17,16 @@
    around the estimate (the window grows with the travel since the node's neighbourhood was
    last tied to that submap; wide searches only from every `loop_wide_every_nodes`-th node, at
    most `loop_max_candidates` submaps, the nearest). A match with mean field value ≥
-   `loop_min_score`, polished to sub-cell precision on the bilinear field, becomes a robust
-   edge between the node and the submap's anchor; the graph is then re-optimised (iSAM2).
+   `loop_min_score` that no pose further than `loop_ambiguity_m` from it nearly matches
+   (`loop_ambiguity_ratio` of its score: a corridor's walls fit anywhere along it), polished
+   to sub-cell precision on the bilinear field, becomes a robust edge between the node and
+   the submap's anchor; the graph is then re-optimised (iSAM2).
 3. **Back end.** At the end graduated non-convexity weighs out the closures the rest of the
    graph contradicts, closures still beyond `reject_chi2` are dropped, and Levenberg–Marquardt
    polishes the rest (`posegraph`).
 4. **Map and poses.** Every node's scan is folded into one map at its optimised pose; every scan
-   gets its last node's optimised pose composed with the odometry since, and (with
+   gets its last node's optimised pose composed with the odometry since, blended in time with
+   the next node's pose less the odometry until it, and (with
    `refine_scans`) one match against that map pulled toward that pose.
 
 Scans in odometry gaps longer than `max_odom_gap_s` do not become nodes. Deterministic: the
@@ -30,6 +35,7 @@ Generator is accepted for the uniform signature and not drawn from.
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -41,7 +47,7 @@ from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Pose2D
 from mazebot.slam.beams import Beams, prepare
 from mazebot.slam.config import FilterConfig
-from mazebot.slam.correlative import polish, search
+from mazebot.slam.correlative import polish, runner_up, search
 from mazebot.slam.filter import motion_sigma
 from mazebot.slam.graph_config import GraphConfig
 from mazebot.slam.log import RecordedLog, odometry_at
@@ -60,6 +66,7 @@ class GraphProgress:
 
     steps: int = 0  # nodes
     closures: int = 0
+    ambiguous: int = 0  # closure matches dropped as ambiguous
     map_bytes: int = 0
 
 
@@ -69,25 +76,50 @@ class _FrontEnd:
     def __init__(self, cfg: FilterConfig, g: GraphConfig, store: SubmapStore, mount) -> None:
         self.cfg, self.g, self.store, self.mount = cfg, g, store, mount
         self.prm = match_params(cfg)
+        self.rescued = 0  # nodes whose odometry translation the rescue overruled
+        self.recent: deque[float] = deque(maxlen=20)  # the last nodes' scores per beam
 
-    def match(self, pred: np.ndarray, delta: np.ndarray, beams: Beams) -> np.ndarray:
+    def match(self, prev: np.ndarray, delta: np.ndarray, beams: Beams) -> np.ndarray:
+        """The node's pose: `prev` ⊕ the odometry `delta`, matched. A poor match (score under
+        `slam.rescue_score_frac` × beams, or under `graph.rescue_of_recent` × the median score
+        of the last nodes) is tried again as if the odometry's translation were wrong
+        (`graph.odometry_rescue`: the robot stood still, or drove the other way — a wheel
+        encoder's sign or slip); a retry that matches well and better wins."""
+        pred = compose_one(prev, delta)
         sm = self.store.matching
         n_beams = len(beams.match_x)
         if sm is None or n_beams < 3:
             return pred
-        cfg, p = self.cfg, self.store.pool
-        sig = motion_sigma(cfg, delta)
+        sig = motion_sigma(self.cfg, delta)
         sxy = max(sig[0], sig[1])
         sigma = np.array([[sxy, sxy, sig[2]]])
+        pose, score = self._match1(sm, pred, beams, sigma)
+        floor = self.cfg.rescue_score_frac * n_beams
+        usual = float(np.median(self.recent)) * n_beams if self.recent else 0.0
+        if self.g.odometry_rescue and score < max(floor, self.g.rescue_of_recent * usual):
+            won = False
+            for scale in (0.0, -1.0):
+                alt = compose_one(prev, np.array([scale * delta[0], scale * delta[1], delta[2]]))
+                p2, s2 = self._match1(sm, alt, beams, sigma)
+                if s2 >= max(floor, self.g.rescue_gain * score):
+                    pose, score, won = p2, s2, True
+            self.rescued += won
+        self.recent.append(score / n_beams)
+        pose[2] = wrap_angle(pose[2])
+        return pose
+
+    def _match1(
+        self, sm: Submap, pred: np.ndarray, beams: Beams, sigma: np.ndarray
+    ) -> tuple[np.ndarray, float]:
+        """One match of the node's scan from `pred`, pulled toward it, boxed in around it."""
+        cfg, p = self.cfg, self.store.pool
         hyp = Hypotheses(pred[None], pred[None], sigma, np.zeros((1, 3)),
                          self.g.odometry_weight / sigma, cfg.max_correction_sigma * sigma)  # fmt: skip
-        out, _dlogw, _sc = match_all(
+        out, _dlogw, sc = match_all(
             p.maps(p.tables[sm.slot : sm.slot + 1]), hyp, match_scan(self.mount, beams), self.prm,
-            climb_steps(cfg, n_beams, False),
+            climb_steps(cfg, len(beams.match_x), False),
         )  # fmt: skip
-        r = out[0].copy()
-        r[2] = wrap_angle(r[2])
-        return r
+        return out[0].copy(), float(sc[0])
 
 
 def _loop_points(beams: Beams, mount: np.ndarray, most: int) -> tuple[np.ndarray, np.ndarray]:
@@ -110,6 +142,7 @@ class _Closer:
         self.finished: list[Submap] = []
         self.path_m = [0.0]  # travel from node 0 to each node
         self.tied: dict[int, int] = {}  # submap index → last node closed against it
+        self.ambiguous = 0  # matches dropped because another pose matched almost as well
 
     def travelled(self, motion: np.ndarray) -> None:
         self.path_m.append(self.path_m[-1] + float(np.hypot(motion[0], motion[1])))
@@ -143,12 +176,18 @@ class _Closer:
         for _d, _i, win_m, win_rad, ga, sm in nearest:
             # the node's estimate in the submap's (local) frame
             start = compose_one(sm.anchor_local, relative_one(ga, est))
+            stack, win_cells = self.store.stack(sm), int(round(win_m / self.res))
             pose, score = search(
-                self.store.stack(sm), sm.field_origin[0], sm.field_origin[1], self.res, start,
-                qx, qy, int(round(win_m / self.res)), win_rad,
-                g.loop_angle_step_rad, g.loop_min_score,
+                stack, sm.field_origin[0], sm.field_origin[1], self.res, start, qx, qy,
+                win_cells, win_rad, g.loop_angle_step_rad, g.loop_min_score,
             )  # fmt: skip
             if score < 0:
+                continue
+            if g.loop_ambiguity_ratio < 1.0 and runner_up(
+                stack, sm.field_origin, self.res, start, qx, qy, win_cells, win_rad,
+                g.loop_angle_step_rad, pose, score, g.loop_ambiguity_ratio, g.loop_ambiguity_m,
+            ) >= 0:  # fmt: skip
+                self.ambiguous += 1
                 continue
             pose, _s = polish(sm.field, sm.field_origin[0], sm.field_origin[1], self.res, pose,
                               qx, qy, 0.5 * self.res, 0.5 * g.loop_angle_step_rad, 4)  # fmt: skip
@@ -210,8 +249,7 @@ def run_log_graph(
                     local.append(np.zeros(3))
                     graph.add_node(np.zeros(3))
                 else:
-                    pred = compose_one(local[-1], d)
-                    pose = front.match(pred, d, beams)
+                    pose = front.match(local[-1], d, beams)
                     motion = relative_one(local[-1], pose)
                     local.append(pose)
                     graph.add_node(graph.predict(motion), motion)
@@ -226,7 +264,13 @@ def run_log_graph(
         node_of_scan[i] = len(node_scan) - 1
         if progress is not None and (i % 50 == 0 or i == len(scans) - 1):
             info.steps, info.map_bytes = len(node_scan), store.pool.nbytes
+            info.ambiguous = closer.ambiguous
             progress(i + 1, len(scans), info)
+    if front.rescued:
+        warnings.append(
+            f"{log.source}: {front.rescued} node(s) matched well only with the odometry's "
+            "translation overruled (the robot stood still or reversed while it counted on)"
+        )
     if empty:
         warnings.append(
             f"{log.source}: {empty} scan(s) before the first scan with hits were skipped"
@@ -239,10 +283,9 @@ def run_log_graph(
     pool = TilePool(1, cfg.resolution_m, cfg.tile_cells, cfg.map_extent_m)
     for k, i in enumerate(node_scan):
         _fold(pool, node_poses[k], prepare(scans[i], cfg), m)
-    ref = np.array(node_scan)[np.maximum(node_of_scan, 0)]
     kref = np.maximum(node_of_scan, 0)
-    rel = relative_rows(odom[ref], odom)
-    poses = compose_rows(node_poses[kref], rel)
+    rel = relative_rows(odom[np.array(node_scan)[kref]], odom)
+    poses = _between_nodes(node_poses, np.array(node_scan), kref, odom, stamps, rel)
     processed = np.zeros(len(scans), dtype=bool)
     processed[node_scan] = True
     if g.refine_scans:
@@ -261,6 +304,27 @@ def run_log_graph(
         stamps, poses, processed, grid, len(node_scan), 0, pool.tiles_in_use,
         pool.nbytes + store.pool.nbytes, tuple(warnings), loops,
     )  # fmt: skip
+
+
+def _between_nodes(
+    node_poses: np.ndarray,
+    node_scan: np.ndarray,
+    kref: np.ndarray,
+    odom: np.ndarray,
+    stamps: np.ndarray,
+    rel: np.ndarray,
+) -> np.ndarray:
+    """Every scan's pose from the optimised nodes: the last node's pose ⊕ the odometry since
+    (`rel`), blended in time with the next node's pose ⊖ the odometry until it, so that the
+    scans between two nodes follow the nodes even where the odometry was overruled."""
+    fwd = compose_rows(node_poses[kref], rel)
+    nxt = np.minimum(kref + 1, len(node_scan) - 1)
+    back = compose_rows(node_poses[nxt], relative_rows(odom[node_scan[nxt]], odom))
+    t0, t1 = stamps[node_scan[kref]], stamps[node_scan[nxt]]
+    f = np.where(t1 > t0, np.clip((stamps - t0) / np.where(t1 > t0, t1 - t0, 1.0), 0, 1), 0.0)
+    out = fwd + f[:, None] * (back - fwd)
+    out[:, 2] = wrap_angle(fwd[:, 2] + f * wrap_angle(back[:, 2] - fwd[:, 2]))
+    return out
 
 
 def _fold(pool: TilePool, pose: np.ndarray, beams: Beams, mount: np.ndarray) -> None:
