@@ -104,6 +104,7 @@ def check_saved_map(map_dir: Path, reason: str) -> tuple[np.ndarray, dict]:
     assert meta["image"] == "map.pgm" and meta["resolution"] == pytest.approx(0.05)
     report = json.loads((map_dir / "explore.json").read_text())
     assert report["end_reason"] == reason
+    assert isinstance(report["maps_lost"], list) and isinstance(report["relocalisations"], list)
     assert not list(map_dir.glob(".*.tmp"))  # written atomically: no leftovers
     return grid.data, report
 

@@ -13,7 +13,8 @@ stops on stale scans, the node on odometry older than `safety.scan_timeout_s`. T
 once, at the first scan; without it after `~laser_wait` s the TurtleBot 2's mount is used, and
 the node says so once. The map is saved (map_server pair, atomically) to `~map_dir` when the
 strategy is done, when `~time_limit` is reached and on shutdown (Ctrl-C, rosnode kill), with
-`explore.json` beside it (why it ended, the tick-time distribution). Thin: conversions,
+`explore.json` beside it (why it ended, the tick-time distribution, maps lost and
+re-localisations with their reasons). Thin: conversions,
 timers and bookkeeping; every decision is the brain's.
 """
 
@@ -305,6 +306,8 @@ class ExplorerNode:
             "tick_work": tick_stats(self.ticks_ms),
             "sense_work": tick_stats(self.sense_ms),
             "late_ticks": self.late_ticks,
+            "maps_lost": self.brain.maps_lost,
+            "relocalisations": self.brain.relocalisations,
             "tick_work_ms": [round(v, 3) for v in self.ticks_ms],
         }
         atomic_write_text(d / "explore.json", json.dumps(report) + "\n")
