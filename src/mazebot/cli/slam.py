@@ -1,8 +1,8 @@
 """`mazebot slam FILE`: SLAM over a recorded log (ROS 1 bag or CARMEN log).
 
 A thin adapter: reads the log (`mazebot.record`), runs the chosen back end
-(`--backend rbpf`: `mazebot.slam.offline.run_log`, the particle filter; `--backend graph`:
-`mazebot.slam.graph_offline.run_log_graph`, the pose graph with loop closures) with a progress
+(`--backend graph`, the default: `mazebot.slam.graph_offline.run_log_graph`, the pose graph
+with loop closures; `--backend rbpf`: `mazebot.slam.offline.run_log`, the particle filter) with a progress
 bar, and writes DIR/map.pgm, map.yaml, map.png (with the graph's loop closures drawn: kept
 green, rejected red), poses.txt (``stamp x y yaw`` per scan, map frame) and slam.json
 (settings, wall time, peak memory, warnings, relation error, closures), each atomically. With --relations it prints the relative-pose error of Kümmerle et al. 2009.
@@ -78,14 +78,14 @@ def slam_cmd(
         None,
         "--particles",
         min=1,
-        help="Particles.",
+        help="Particles (the rbpf back end).",
         show_default="slam.particles of the config, 60",
     ),
     backend: str | None = typer.Option(
         None,
         "--backend",
         help="rbpf (particle filter) or graph (pose graph with loop closures).",
-        show_default="slam.backend of the config, rbpf",
+        show_default="slam.backend of the config, graph",
     ),
     scan_topic: str = typer.Option("/scan", "--scan-topic", help="LaserScan topic of the bag."),
     odom_topic: str = typer.Option("/odom", "--odom-topic", help="Odometry topic of the bag."),

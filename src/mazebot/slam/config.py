@@ -191,9 +191,10 @@ class SlamConfig(BaseModel):
     offline: FilterConfig = FilterConfig()
     live: FilterConfig = FilterConfig(**LIVE_DEFAULTS)
     backend: Literal["rbpf", "graph"] = Field(
-        "rbpf",
-        description="offline (`mazebot slam`): the particle filter, or the pose graph with loop "
-        "closures (section `graph`; it shares `offline`'s matcher and map settings)",
+        "graph",
+        description="offline (`mazebot slam`): the pose graph with loop closures (section "
+        "`graph`; it shares `offline`'s matcher and map settings; more accurate on all three "
+        "public logs, docs/benchmarks.md issue 14), or the particle filter",
     )
     graph: GraphConfig = GraphConfig()
 
