@@ -5,8 +5,10 @@ run after an install (or after a kernel's source changed) compiles them, about 3
 and later runs load them from numba's cache beside the sources in a fraction of a second.
 `kernels_cold()` says whether that compile is due, so `mazebot run` can say so instead of
 sitting silent; `python -m mazebot.cli.kernels` (run by `make setup`) compiles them ahead by
-short runs of the real command — the default strategy and mapper, then every strategy with
-odometry mapping — so the first `make run` starts as fast as the second.
+short runs of the real command — the default strategy and mapper, once with a kidnap (the map
+check and re-localisation, so a robot's first re-localisation does not stall a tick compiling),
+then every strategy with odometry mapping — so the first `make run` starts as fast as the
+second.
 """
 
 from __future__ import annotations
@@ -15,22 +17,25 @@ import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 from typing import Any
 
+KIDNAP = "version: 1\nfaults:\n  - {kind: kidnap, at_s: 12, distance_m: 0.8, direction_deg: 180}\n"
 COMPILE_NOTE = "compiling numba kernels (once after install or update, ~30 s of CPU)"
 
 
 def _representatives() -> list[Any]:
     """One kernel per area a default run compiles: simulator, SLAM, planning, views, bound,
-    the governor's obstacle memory."""
+    the governor's obstacle memory, re-localisation."""
     from mazebot.eval.explorable import first_view
     from mazebot.explore.dijkstra import dijkstra
     from mazebot.explore.nbv_plan import view_gains
     from mazebot.obstacle_memory import grid_nearest_along
+    from mazebot.relocalise import _volume
     from mazebot.sim.physics import advance
     from mazebot.slam.matcher import match_all
 
-    return [advance, match_all, dijkstra, view_gains, first_view, grid_nearest_along]
+    return [advance, match_all, dijkstra, view_gains, first_view, grid_nearest_along, _volume]
 
 
 def kernels_cold() -> bool:
@@ -52,9 +57,14 @@ def warm_up(seed: int = 1) -> float:
     from mazebot.plugins import strategy_names
 
     t0 = time.perf_counter()
-    runs = [["--time", "30"]]  # the default strategy and mapper (SLAM)
-    runs += [["--time", "3", "--strategy", name, "--mapper", "odom"] for name in strategy_names()]
     with tempfile.TemporaryDirectory(prefix="mazebot-warmup-") as tmp:
+        kidnap = Path(tmp) / "kidnap.yaml"
+        kidnap.write_text(KIDNAP)
+        runs = [["--time", "30"]]  # the default strategy and mapper (SLAM)
+        runs += [["--time", "30", "--faults", str(kidnap)]]  # the map check, re-localisation
+        runs += [
+            ["--time", "3", "--strategy", name, "--mapper", "odom"] for name in strategy_names()
+        ]
         for k, args in enumerate(runs):
             cmd = [sys.executable, "-m", "mazebot", "run", "--seed", str(seed), "--quiet"]
             cmd += [*args, "--out", f"{tmp}/{k}"]
