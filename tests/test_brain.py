@@ -34,3 +34,38 @@ def test_the_command_stands_in_for_the_strategy_and_the_governor_filters_it() ->
 def test_without_a_strategy_a_command_is_needed() -> None:
     with pytest.raises(ValueError, match="needs the command"):
         sensed_brain().decide(0.0, Odometry(0.0, Pose2D()), (False, False, False))
+
+
+def test_a_blocked_motion_reaches_the_strategy_as_the_bumper_that_would_close() -> None:
+    """The governor stops the robot short of a remembered contact; on the next tick the strategy
+    sees that bumper pressed, so its own bump handling backs it away (no deadlock)."""
+    from mazebot.explore.base import StrategyOutput
+
+    class Pushy:  # always wants to drive straight on, and notes what its bumpers say
+        name = "pushy"
+
+        def __init__(self) -> None:
+            self.seen: list[tuple[bool, bool, bool]] = []
+
+        def reset(self, rng: object) -> None: ...
+
+        def step(self, obs, grid, t_s):  # type: ignore[no-untyped-def]
+            self.seen.append(obs.bumpers)
+            return StrategyOutput(Twist(0.05, 0.0), "exploring")
+
+    brain = Brain(CFG, "wander", "odom", seed=1)
+    pushy = Pushy()
+    brain.strategy = pushy  # type: ignore[assignment]
+    r = np.full(CFG.laser.beams, 3.0)
+    r[200:440] = np.nan  # something too close to see, straight ahead
+    states = []
+    for k, pressed in enumerate([True, False, False, False]):
+        t = 0.1 * k
+        brain.sense(Odometry(t, Pose2D()), scan_from_config(CFG.laser, t, r))
+        d = brain.decide(t, Odometry(t, Pose2D()), (False, pressed, False))
+        states.append((d.governor.state, d.twist.linear_x))
+    assert states[0][0] == "bumper"
+    assert all(s == ("blocked", 0.0) for s in states[1:])  # released: still not into it
+    # the press; released; then, from the tick after the first block, the governor's word
+    press, free = (False, True, False), (False, False, False)
+    assert pushy.seen == [press, free, press, press]

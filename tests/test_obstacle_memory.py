@@ -18,11 +18,13 @@ from mazebot.obstacle_memory import (
     Motion,
     ObstacleMemory,
     ScanGeometry,
+    SeenView,
     contact_points,
     grid_nearest_along,
     points_nearest_along,
     scan_points,
 )
+from mazebot.seen_memory import SeenMemory
 from mazebot.sim.laser import scan_from_config
 
 R = 0.178
@@ -90,18 +92,21 @@ def _centres(data: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 STILL = Motion(0.0, 0.0, 0.0, 0.0, 0.0, 1)
+NONE = SeenView(np.full((1, 1), -np.inf), 0.0, 1.0, math.inf, 1.0, 0.0, 0.0, 0.0)  # no seen layer
 
 
 def test_unknown_cells_count_as_obstacles_but_not_under_the_footprint() -> None:
     unknown = _grid(UNKNOWN)
-    occ, unk = grid_nearest_along(unknown, -3.0, -3.0, 0.05, STILL, GridQuery(0.8, R, True))
+    occ, unk = grid_nearest_along(unknown, -3.0, -3.0, 0.05, STILL, GridQuery(0.8, R, True), NONE)
     assert math.isinf(occ) and R - 0.05 < unk < R + 0.05
     data = _grid(FREE)
     xs, ys = _centres(data)
     data[np.hypot(xs, ys) < R] = UNKNOWN
-    assert math.isinf(grid_nearest_along(data, -3.0, -3.0, 0.05, STILL, GridQuery(0.8, R, True))[1])
     assert math.isinf(
-        grid_nearest_along(unknown, -3.0, -3.0, 0.05, STILL, GridQuery(0.8, R, False))[1]
+        grid_nearest_along(data, -3.0, -3.0, 0.05, STILL, GridQuery(0.8, R, True), NONE)[1]
+    )
+    assert math.isinf(
+        grid_nearest_along(unknown, -3.0, -3.0, 0.05, STILL, GridQuery(0.8, R, False), NONE)[1]
     )
 
 
@@ -112,13 +117,17 @@ def test_the_map_layer_measures_along_the_motion_and_only_within_reach() -> None
     q = GridQuery(2.0, R, True)
     ahead = Motion(0.0, 0.0, 0.0, 0.5, 0.0, 4)
     back = Motion(0.0, 0.0, 0.0, -0.5, 0.0, 4)
-    assert grid_nearest_along(data, -3.0, -3.0, 0.05, ahead, q)[0] == pytest.approx(0.5, abs=0.04)
-    assert grid_nearest_along(data, -3.0, -3.0, 0.05, back, q)[0] == pytest.approx(1.0, abs=0.04)
+    assert grid_nearest_along(data, -3.0, -3.0, 0.05, ahead, q, NONE)[0] == pytest.approx(
+        0.5, abs=0.04
+    )
+    assert grid_nearest_along(data, -3.0, -3.0, 0.05, back, q, NONE)[0] == pytest.approx(
+        1.0, abs=0.04
+    )
     far = GridQuery(0.6, R, True)  # the box lies beyond the reach of the start
-    assert math.isinf(grid_nearest_along(data, -3.0, -3.0, 0.05, ahead, far)[0])
+    assert math.isinf(grid_nearest_along(data, -3.0, -3.0, 0.05, ahead, far, NONE)[0])
     # off the grid: nothing is known; unknown counts as near
     off = Motion(50.0, 50.0, 0.0, 0.1, 0.0, 2)
-    occ, unk = grid_nearest_along(data, -3.0, -3.0, 0.05, off, q)
+    occ, unk = grid_nearest_along(data, -3.0, -3.0, 0.05, off, q, NONE)
     assert math.isinf(occ) and unk == -math.inf
 
 
@@ -175,3 +184,36 @@ def test_the_memory_remembers_scans_and_contacts_in_its_own_frame() -> None:
     assert mem.clearance_m(Pose2D(), Pose2D(), free, q, 1.0) == pytest.approx(R + CONTACT_OUT_M)
     mem.reset()
     assert math.isinf(mem.nearest_obstacle_along(STILL, STILL, free, q, 1.0).nearest_m)
+
+
+def test_unknown_cells_a_beam_crossed_or_the_robot_covered_do_not_count() -> None:
+    cfg = MazebotConfig()
+    la = cfg.laser
+    g = ScanGeometry(la.angle_min_rad, la.angle_increment_rad, la.range_min_m, la.range_max_m,
+                     la.mount_x_m, True)  # fmt: skip
+    seen = SeenMemory(30.0, 8.0, 0.05, 3.0, 4)
+    mem = ObstacleMemory(R, g, 30.0, 4, seen)
+    unknown = OccupancyGrid(0.05, -3.0, -3.0, _grid(UNKNOWN))
+    q = GridQuery(0.8, R, True)
+    ahead = Motion(0.0, 0.0, 0.0, 0.3, 0.0, 4)
+    before = mem.nearest_obstacle_along(ahead, ahead, unknown, q, 0.0).map_unknown_m
+    # a scan with returns 2 m ahead: the view ahead is crossed, the flanks are not
+    scan = scan_from_config(la, 0.0, np.full(la.beams, 2.0))
+    mem.observe(Pose2D(), scan, True, (False, False, False), 0.0)
+    assert seen.seen(1.0, 0.0, 0.0) and not seen.seen(0.0, 0.5, 0.0)
+    assert seen.seen(0.05, 0.05, 0.0)  # under the robot's disc
+    after = mem.nearest_obstacle_along(ahead, ahead, unknown, q, 0.0).map_unknown_m
+    assert before < R + 0.05 and R - 0.05 < after < R + 0.05  # the flanks still count...
+    # ...but in a corridor seen end to end, nothing unknown is left on the way
+    data = _grid(UNKNOWN)
+    _, ys = _centres(data)
+    data[np.abs(ys) > 0.6] = 100
+    corridor = OccupancyGrid(0.05, -3.0, -3.0, data)
+    for k in range(8):  # drove 0.8 m along it, looking ahead
+        mem.observe(Pose2D(-0.8 + 0.1 * k, 0.0, 0.0), scan, True, (False, False, False), 0.1 * k)
+    d = mem.nearest_obstacle_along(ahead, ahead, corridor, q, 0.8)
+    assert d.map_unknown_m > 0.35 and d.map_occupied_m > 0.45
+    # forgotten after the horizon
+    assert not seen.seen(1.0, 0.0, 40.0)
+    seen.clear()
+    assert not seen.seen(1.0, 0.0, 0.8)

@@ -214,3 +214,35 @@ def test_telemetry_is_json_serialisable():
     g = Governor(governor_sections(CFG))
     out = g.step(obs(0.0), free_grid(), FAST, 0.0)
     json.dumps(out.telemetry)
+
+
+def test_a_remembered_contact_blocks_motion_into_it_but_not_turning_or_backing_off():
+    g = Governor(governor_sections(CFG))
+    grid = free_grid()
+    # something too close to see (NaN in the middle of the view) pressed the centre bumper
+    r = np.full(CFG.laser.beams, 3.0)
+    r[200:440] = np.nan
+    g.step(obs(0.0, scan=make_scan(0.0, ranges=r), bumpers=(False, True, False)), grid, FAST, 0.0)
+    # released: driving on into the contact is refused, turning in place and reversing are not
+    out = g.step(obs(0.1, scan=make_scan(0.1, ranges=r)), grid, Twist(0.05, 0.0), 0.1)
+    assert out.state == "blocked" and out.twist.linear_x == 0.0
+    out = g.step(obs(0.2, scan=make_scan(0.2, ranges=r)), grid, Twist(0.05, 1.0), 0.2)
+    assert out.twist.linear_x == 0.0 and out.twist.angular_z == 1.0
+    out = g.step(obs(0.3, scan=make_scan(0.3, ranges=r)), grid, Twist(0.0, 1.0), 0.3)
+    assert out.state != "blocked" and out.twist.angular_z == 1.0
+    out = g.step(obs(0.4, scan=make_scan(0.4, ranges=r)), grid, Twist(-0.05, 0.0), 0.4)
+    assert out.state != "blocked" and out.twist.linear_x == -0.05
+    # facing away from it, forward is free again
+    away = Pose2D(0.0, 0.0, math.pi)
+    out = g.step(obs(0.5, pose=away), grid, Twist(0.05, 0.0), 0.5)
+    assert out.state == "ok" and out.twist.linear_x == 0.05
+
+
+def test_a_wall_in_the_map_beside_the_view_blocks_an_arc_into_it():
+    g = Governor(governor_sections(CFG))
+    # a wall on the left, outside the 60° view, 1-2 cm from the edge (as the map holds it)
+    grid = with_box(free_grid(), -1.0, 1.0, 0.178 + 0.02, 0.5)
+    out = g.step(obs(0.0), grid, Twist(0.09, 3.0), 0.0)  # a tight left arc into the wall
+    assert out.state == "blocked" and out.twist.linear_x == 0.0
+    out = g.step(obs(0.1), grid, Twist(0.09, -1.0), 0.1)  # arcing away from it
+    assert out.state != "blocked" and out.twist.linear_x > 0

@@ -111,6 +111,7 @@ class Brain:
         self.maps_lost: list[dict[str, Any]] = []  # {"t_s", "reason"} per lost map
         self.reloc = Relocaliser(rc, config.laser.mount_x_m)
         self.relocalisations: list[dict[str, Any]] = []  # every attempt, accepted or not
+        self._blocked: int | None = None  # the bumper the governor's last `blocked` named
 
     @property
     def needs_truth(self) -> bool:
@@ -220,6 +221,10 @@ class Brain:
             out = StrategyOutput(command, "exploring")
         elif self.strategy is not None:
             seen_bumpers = self.guard.strategy_bumpers(bumpers)
+            if self._blocked is not None:  # the governor stopped it short of a contact
+                seen_bumpers = tuple(  # type: ignore[assignment]
+                    b or k == self._blocked for k, b in enumerate(seen_bumpers)
+                )
             strategy_obs = obs if seen_bumpers == bumpers else replace(obs, bumpers=seen_bumpers)
             out = self.strategy.step(strategy_obs, grid, t_s)
         else:
@@ -228,6 +233,7 @@ class Brain:
             self._odom_fault = None
             return Decision(obs, grid, out, GovernorOutput(out.twist, "off", ""))
         gov = self.governor.step(obs, grid, out.twist, t_s)
+        self._blocked = gov.telemetry.get("blocked_bumper") if gov.state == "blocked" else None
         gov = self.guard.step(gov, obs, t_s, self._odom_fault, trust, lost)
         self._odom_fault = None
         return Decision(obs, grid, out, gov)

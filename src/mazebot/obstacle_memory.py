@@ -29,6 +29,7 @@ import numpy as np
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import LaserScan, Pose2D
 from mazebot.scan_memory import CHUNK, T_MAX, X0, X1, Y0, Y1, ScanMemory
+from mazebot.seen_memory import SeenMemory
 
 # contact angle from the heading covered by each bumper (gazebo_ros_kobuki):
 # LEFT (30°, 90°], CENTER [−30°, 30°], RIGHT [−90°, −30°); nothing behind
@@ -153,6 +154,20 @@ class GridQuery(NamedTuple):
     unknown_is_obstacle: bool
 
 
+class SeenView(NamedTuple):
+    """The seen layer as the map kernel takes it: `SeenMemory`'s raster, the time before which
+    a crossing no longer counts, and the map → odometry transform (rotation c, s; shift)."""
+
+    seen_t: np.ndarray
+    origin_m: float
+    res_m: float
+    t_min: float
+    c: float
+    s: float
+    tx_m: float
+    ty_m: float
+
+
 class ScanGeometry(NamedTuple):
     """A scan's beam layout and the laser's mount, for turning ranges into points."""
 
@@ -197,11 +212,19 @@ def _to_polyline(line: np.ndarray, x: float, y: float) -> float:  # pragma: no c
 
 @numba.njit(cache=True)
 def grid_nearest_along(
-    data: np.ndarray, origin_x_m: float, origin_y_m: float, res_m: float, m: Motion, q: GridQuery
+    data: np.ndarray,
+    origin_x_m: float,
+    origin_y_m: float,
+    res_m: float,
+    m: Motion,
+    q: GridQuery,
+    seen: SeenView,
 ) -> tuple[float, float]:  # pragma: no cover - compiled
     """(occupied, unknown): the least distance from the motion's polyline to a cell that counts
     (its centre, less half a cell's diagonal; inf when none; -inf for unknown when the whole
-    reach lies off the grid and unknown counts)."""
+    reach lies off the grid and unknown counts). An unknown cell whose centre lies in a cell of
+    the seen layer that a beam crossed since `seen.t_min` does not count."""
+    ns = seen.seen_t.shape[0]
     line = _polyline(m)
     h, w = data.shape
     lo_x, hi_x = np.min(line[:, 0]) - q.reach_m, np.max(line[:, 0]) + q.reach_m
@@ -225,6 +248,13 @@ def grid_nearest_along(
             d0 = (x - m.x_m) ** 2 + (y - m.y_m) ** 2
             if d0 > reach2 or (not is_occ and d0 < foot2):
                 continue
+            if not is_occ:
+                ox = seen.c * x - seen.s * y + seen.tx_m
+                oy = seen.s * x + seen.c * y + seen.ty_m
+                sc = int(math.floor((ox - seen.origin_m) / seen.res_m))
+                sr = int(math.floor((oy - seen.origin_m) / seen.res_m))
+                if 0 <= sr < ns and 0 <= sc < ns and seen.seen_t[sr, sc] >= seen.t_min:
+                    continue
             d = _to_polyline(line, x, y)
             if is_occ:
                 occ = min(occ, d)
@@ -303,18 +333,21 @@ class ObstacleMemory:
         geometry: ScanGeometry,
         scan_horizon_s: float,
         scan_stride: int,
+        seen: SeenMemory | None = None,
         contact_horizon_s: float = math.inf,
     ) -> None:
         self.radius_m = radius_m
         self.geometry = geometry
         self.scan_stride = scan_stride
         self.scans = ScanMemory(scan_horizon_s)
+        self.seen = seen if seen is not None else SeenMemory(0.0, 0.0, 1.0, 0.0, 1)
         self.contacts = ContactLayer(radius_m, contact_horizon_s)
         self._now = np.zeros((0, 2))
         self._now_t = np.zeros(0)
 
     def reset(self) -> None:
         self.scans.clear()
+        self.seen.clear()
         self.contacts.reset()
         self._now, self._now_t = np.zeros((0, 2)), np.zeros(0)
 
@@ -336,10 +369,20 @@ class ObstacleMemory:
             if scan_is_new and self.scans.horizon_s > 0:
                 kept = self._now[:: self.scan_stride]
                 self.scans.add(t_s, kept[np.isfinite(kept[:, 0])])
+            if scan_is_new and self.seen.horizon_s > 0:
+                g, c, sn = self.geometry, math.cos(p.yaw_rad), math.sin(p.yaw_rad)
+                self.seen.mark(
+                    t_s, p.x_m + c * g.mount_x_m, p.y_m + sn * g.mount_x_m, p.yaw_rad,
+                    scan.angle_min, scan.angle_increment, ranges, scan.range_min, scan.range_max,
+                )  # fmt: skip
         else:
             self._now, self._now_t = np.zeros((0, 2)), np.zeros(0)
+        if self.seen.horizon_s > 0:
+            self.seen.mark_footprint(t_s, p.x_m, p.y_m, self.radius_m)
         if any(bumpers):
             self.contacts.add(p, bumpers, t_s)
+        elif scan is not None and scan_is_new:
+            self.contacts.forget_seen_through(scan, p)
 
     def nearest_obstacle_along(
         self,
@@ -352,9 +395,18 @@ class ObstacleMemory:
         """The least centre distance to each layer over one stretch of motion, given in the map
         frame (for the map layer) and in the odometry frame (for the others); the map's and the
         memory's only within `query.reach_m` (inf beyond)."""
+        # map -> odometry: the rotation and shift that take the map pose onto the odometry pose
+        rot = odom_motion.yaw_rad - map_motion.yaw_rad
+        c, sn = math.cos(rot), math.sin(rot)
+        tx = odom_motion.x_m - (c * map_motion.x_m - sn * map_motion.y_m)
+        ty = odom_motion.y_m - (sn * map_motion.x_m + c * map_motion.y_m)
+        sv = self.seen
+        t_min = t_s - sv.horizon_s if sv.horizon_s > 0 else math.inf
+        view = SeenView(sv.seen_t, sv.origin_m, sv.resolution_m, t_min, c, sn, tx, ty)
         occ, unk = grid_nearest_along(
-            grid.data, grid.origin_x_m, grid.origin_y_m, grid.resolution_m, map_motion, query
-        )
+            grid.data, grid.origin_x_m, grid.origin_y_m, grid.resolution_m, map_motion, query,
+            view,
+        )  # fmt: skip
         now = points_nearest_along(self._now, self._now_t, 0.0, odom_motion)
         sm = self.scans
         mem = memory_nearest_along(

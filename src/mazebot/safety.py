@@ -17,15 +17,27 @@ the twist to send and why. Guarantees, in priority order:
    facing; if it lasts ``safety.nan_scan_stop_s`` the robot stops entirely.
 6. the contest speed rule — always |v| ≤ max_speed; |v| ≤ near_speed when the robot's edge may
    be within ``near_distance_m`` + ``near_margin_m`` of a remembered obstacle *by the time a
-   slow-down takes hold*: the clearance is taken at the centre and at points ahead along the
-   direction of travel, up to ``horizon_ticks`` of travel at max speed plus the braking distance
-   at the base's deceleration. Remembered obstacles are (a) the current scan (NaN beams count
-   as obstacles at range_min), (b) the map's occupied cells, and unknown cells when
-   ``unknown_is_obstacle`` (on by default: a strategy that turns and drives into space the 60°
-   sensor never saw would otherwise break the rule; strategies that plan, as `nbv`, keep
-   their fast routes away from unknown cells anyway) and (c) the scan returns of the last ``memory_s`` seconds kept
-   in the odometry frame (walls beside the robot with only seconds of drift). Reversing is
-   always at the near speed: nothing behind is ever in view (``limited``).
+   slow-down takes hold*: the clearance is taken along the arc the commanded twist drives, up
+   to ``horizon_ticks`` of travel at max speed plus the braking distance at the base's
+   deceleration. Remembered obstacles come from the one obstacle memory
+   (`mazebot.obstacle_memory`): (a) the current scan (NaN beams count as obstacles at
+   range_min), (b) the map's occupied cells, and its unknown cells when
+   ``unknown_is_obstacle`` — except those a beam crossed, or the robot's disc covered, in the
+   last ``seen_s`` seconds (`mazebot.seen_memory`: nothing stands there), so what may hide
+   is what the 60° sensor never had in view: the flanks after a turn, the start before a look
+   around — (c) the scan returns of the last ``memory_s`` seconds kept in the odometry frame
+   (walls beside the robot with only seconds of drift) and (d) the contacts, where a bumper
+   closed. Reversing is always at the near speed: nothing behind is ever in view
+   (``limited``).
+7. ``blocked`` — motion whose stopping distance (``horizon_ticks`` at the commanded speed plus
+   braking to a stop) along the commanded arc would bring the edge within
+   ``contact_margin_m`` of a remembered obstacle (scan, memory, contacts, occupied map cells),
+   and nearer than it is now (by 5 mm), is refused; turning in place is allowed (the disc sweeps nothing).
+   The contacts are where a bumper closed (`mazebot.obstacle_memory`). Forward motion blocked
+   names the bumper that would close (``blocked_bumper`` in the telemetry: left for a tight
+   left arc, right for a tight right one, else centre); the Brain shows it pressed to the
+   strategy on the next tick, so that a strategy's own bump handling (back off, turn, remember
+   the contact) runs a few centimetres before the contact instead of at it.
 
 The limits commanded sit ``speed_margin_frac`` under the rule's. No clock, no I/O.
 """
@@ -43,6 +55,12 @@ from mazebot.msgs import Observation, Pose2D, Twist
 from mazebot.obstacle_memory import GridQuery, LayerDistances, Motion, ObstacleMemory, ScanGeometry
 from mazebot.safety_config import SafetyConfig
 from mazebot.sections import ContestConfig, LaserConfig, RobotConfig, SimConfig
+from mazebot.seen_memory import SeenMemory
+
+ARC_SEGMENTS = 4  # the look-ahead arc as a polyline of this many segments
+CURV_MAX = 20.0  # the tightest look-ahead arc, 1/m (a 5 cm radius: nearly in place)
+BLOCK_TOLERANCE_M = 0.005  # "nearer than now": by more than this (the map's cells are coarse)
+BLOCK_SIDE_CURV = 3.0  # a blocked arc this tight (1/m, turning left > 0) is the side bumper's
 
 
 @dataclass(frozen=True, slots=True)
@@ -83,20 +101,23 @@ class Governor:
             la.mount_x_m, sc.nan_beam_is_near,
         )  # fmt: skip
         # the scan's beam layout comes with each scan; the laser section's is the default
-        self.memory = ObstacleMemory(c.robot.radius_m, geometry, sc.memory_s, sc.memory_stride)
+        seen = SeenMemory(
+            sc.seen_s, sc.seen_size_m, sc.seen_resolution_m, sc.seen_reach_m, sc.memory_stride
+        )
+        self.memory = ObstacleMemory(
+            c.robot.radius_m, geometry, sc.memory_s, sc.memory_stride, seen
+        )
 
     # -- helpers -------------------------------------------------------------------------
     def _distances(
         self, obs: Observation, grid: OccupancyGrid, length_m: float, curvature: float,
         t_s: float, beyond_m: float,
     ) -> LayerDistances:  # fmt: skip
-        """Fold in this tick's scan and bumpers, then the least centre distance per layer
-        along `length_m` of travel (map layer: cells within `beyond_m` + the robot's radius
-        of the centre)."""
+        """The least centre distance per layer along `length_m` of travel (map layer: cells
+        within `beyond_m` + the robot's radius of the centre)."""
         c = self.config
-        self.memory.observe(obs.odom.pose, obs.scan, obs.scan_is_new, obs.bumpers, t_s)
         p, q = obs.pose, obs.odom.pose
-        n = 2
+        n = ARC_SEGMENTS
         query = GridQuery(
             beyond_m + c.robot.radius_m + grid.resolution_m, c.robot.radius_m,
             c.safety.unknown_is_obstacle,
@@ -106,6 +127,22 @@ class Governor:
             Motion(q.x_m, q.y_m, q.yaw_rad, length_m, curvature, n),
             grid, query, t_s,
         )  # fmt: skip
+
+    def _solid_along(
+        self, obs: Observation, grid: OccupancyGrid, v: float, curv: float, t_s: float
+    ) -> tuple[float, float]:
+        """(along, here): the edge's least distance to a remembered obstacle (scan, memory,
+        contacts, occupied map cells) over the stopping distance of speed `v`, and where it
+        stands."""
+        c = self.config
+        stop = c.safety.horizon_ticks * abs(v) * c.sim.dt_s
+        stop += v * v / (2.0 * c.robot.accel_linear_mps2)
+        r = c.robot.radius_m
+        out = []
+        for length in (math.copysign(stop, v), 0.0):
+            d = self._distances(obs, grid, length, curv, t_s, stop + c.safety.contact_margin_m)
+            out.append(min(d.scan_m, d.map_occupied_m, d.memory_m, d.contacts_m) - r)
+        return out[0], out[1]
 
     def _braking_m(self, v0: float) -> float:
         c = self.config
@@ -178,11 +215,15 @@ class Governor:
         # `horizon_ticks` at up to max speed plus the braking distance, along the way it drives
         look = sc.horizon_ticks * vmax * cfg.sim.dt_s + self._braking_m(vmax)
         sign = -1.0 if v_want < 0 else 1.0
-        d = self._distances(obs, grid, sign * look, 0.0, t_s, need + look)
-        d_scan = d.scan_m - cfg.robot.radius_m
-        d_map = min(d.map_occupied_m, d.map_unknown_m) - cfg.robot.radius_m
-        d_mem = min(d.memory_m, d.contacts_m) - cfg.robot.radius_m
-        clearance = min(d_scan, d_map, d_mem)
+        w_want = float(desired.angular_z) if math.isfinite(desired.angular_z) else 0.0
+        # along the arc it drives (yaw per metre of travel; in place: straight ahead)
+        curv = 0.0 if abs(v_want) < 1e-3 else max(-CURV_MAX, min(CURV_MAX, w_want / v_want))
+        r = cfg.robot.radius_m
+        self.memory.observe(obs.odom.pose, obs.scan, obs.scan_is_new, obs.bumpers, t_s)
+        d = self._distances(obs, grid, sign * look, curv, t_s, need + look)
+        d_scan, d_mem = d.scan_m - r, min(d.memory_m, d.contacts_m) - r
+        d_map, d_unk = d.map_occupied_m - r, d.map_unknown_m - r
+        clearance = min(d_scan, d_map, d_mem, d_unk)
         # the Kinect sees nothing behind: reversing is always at the near speed
         near = clearance <= need or v_want < 0
         k = 1.0 - sc.speed_margin_frac
@@ -190,6 +231,7 @@ class Governor:
         tele.update(
             clearance_scan_m=_j(d_scan),
             clearance_map_m=_j(d_map),
+            clearance_unknown_m=_j(d_unk),
             clearance_memory_m=_j(d_mem),
             clearance_m=_j(clearance),
             slow_below_m=need,
@@ -208,6 +250,20 @@ class Governor:
             else:
                 reason = "above the contest speed limit"
         v = max(-cap, min(cap, v))
+        # never drive into a remembered obstacle: motion whose stopping distance would bring
+        # the edge within contact_margin_m of one, and nearer than now, is refused
+        if v != 0.0 and min(d_scan, d_map, d_mem) < sc.contact_margin_m + look:
+            along, here = self._solid_along(obs, grid, v, curv, t_s)
+            if along < sc.contact_margin_m and along < here - BLOCK_TOLERANCE_M:
+                # the side it would touch, for the strategy's bump handling (`blocked_bumper`)
+                side = 0 if curv * v > BLOCK_SIDE_CURV else 2 if curv * v < -BLOCK_SIDE_CURV else 1
+                tele["blocked_bumper"] = side if v > 0 else None
+                v = 0.0
+                state = "blocked"
+                reason = (
+                    f"a remembered obstacle {max(along, 0.0):.2f} m from the edge on the way: "
+                    "no motion toward it, turning allowed"
+                )
 
         if all_nan:
             cap = min(cap, con.near_speed_mps * k)

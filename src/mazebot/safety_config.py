@@ -29,12 +29,29 @@ class SafetyConfig(BaseModel):
     speed_margin_frac: float = Field(
         0.05, ge=0, lt=1, description="commanded limits sit this fraction under the rule's"
     )
+    contact_margin_m: float = Field(
+        0.03,
+        ge=0,
+        description="no motion that would bring the edge this near a remembered obstacle, m",
+    )
     memory_s: float = Field(
         30.0, ge=0, description="scan returns remembered in the odometry frame this long, s"
     )
     memory_stride: int = Field(4, ge=1, description="remember every n-th beam")
     unknown_is_obstacle: bool = Field(
         True, description="unknown map cells near the robot count as possible obstacles"
+    )
+    seen_s: float = Field(
+        30.0,
+        ge=0,
+        description="unknown map cells that a beam crossed this recently do not count, s (0: off)",
+    )
+    seen_size_m: float = Field(
+        24.0, gt=0, le=50, description="side of the raster of crossed cells, odometry frame, m"
+    )
+    seen_resolution_m: float = Field(0.05, gt=0, description="cell of that raster, m")
+    seen_reach_m: float = Field(
+        3.0, gt=0, description="beams mark the cells they cross up to this far from the laser, m"
     )
     nan_beam_is_near: bool = Field(
         True, description="a NaN beam counts as an obstacle at range_min (it is closer than that)"
