@@ -371,10 +371,8 @@ class ObstacleMemory:
                 self.scans.add(t_s, kept[np.isfinite(kept[:, 0])])
             if scan_is_new and self.seen.horizon_s > 0:
                 g, c, sn = self.geometry, math.cos(p.yaw_rad), math.sin(p.yaw_rad)
-                self.seen.mark(
-                    t_s, p.x_m + c * g.mount_x_m, p.y_m + sn * g.mount_x_m, p.yaw_rad,
-                    scan.angle_min, scan.angle_increment, ranges, scan.range_min, scan.range_max,
-                )  # fmt: skip
+                laser = Pose2D(p.x_m + c * g.mount_x_m, p.y_m + sn * g.mount_x_m, p.yaw_rad)
+                self.seen.mark(t_s, laser, scan)
         else:
             self._now, self._now_t = np.zeros((0, 2)), np.zeros(0)
         if self.seen.horizon_s > 0:

@@ -18,6 +18,8 @@ import math
 import numba
 import numpy as np
 
+from mazebot.msgs import LaserScan, Pose2D
+
 
 @numba.njit(cache=True)
 def _mark(
@@ -93,23 +95,13 @@ class SeenMemory:
     def clear(self) -> None:
         self.seen_t[:] = -np.inf
 
-    def mark(
-        self,
-        t_s: float,
-        laser_x_m: float,
-        laser_y_m: float,
-        laser_yaw_rad: float,
-        angle_min_rad: float,
-        angle_increment_rad: float,
-        ranges: np.ndarray,
-        range_min_m: float,
-        range_max_m: float,
-    ) -> None:
-        """Mark the cells the scan's beams crossed (laser pose in the odometry frame)."""
+    def mark(self, t_s: float, laser: Pose2D, scan: LaserScan) -> None:
+        """Mark the cells the scan's beams crossed (`laser`: its pose in the odometry frame)."""
+        ranges = np.asarray(scan.ranges, dtype=np.float64)
         _mark(
-            self.seen_t, self.origin_m, self.resolution_m, float(t_s), laser_x_m, laser_y_m,
-            laser_yaw_rad, angle_min_rad, angle_increment_rad, ranges, range_min_m, range_max_m,
-            self.stride, self.reach_m,
+            self.seen_t, self.origin_m, self.resolution_m, float(t_s), laser.x_m, laser.y_m,
+            laser.yaw_rad, scan.angle_min, scan.angle_increment, ranges, scan.range_min,
+            scan.range_max, self.stride, self.reach_m,
         )  # fmt: skip
 
     def mark_footprint(self, t_s: float, x_m: float, y_m: float, radius_m: float) -> None:
