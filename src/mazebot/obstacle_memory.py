@@ -73,6 +73,7 @@ class ContactLayer:
     def reset(self) -> None:
         self._xy: list[tuple[float, float]] = []
         self._t: list[float] = []
+        self._array: np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self._xy)
@@ -86,14 +87,17 @@ class ContactLayer:
         keep = [i for i, t in enumerate(self._t) if t_s - t < self.horizon_s][-self.max_points :]
         self._xy = [self._xy[i] for i in keep]
         self._t = [self._t[i] for i in keep]
+        self._array = None
 
     def points(self) -> tuple[tuple[float, float], ...]:
         """The remembered contact points (x, y), oldest first."""
         return tuple(self._xy)
 
     def array(self) -> np.ndarray:
-        """The remembered contact points, shape (n, 2)."""
-        return np.asarray(self._xy, dtype=np.float64).reshape(-1, 2)
+        """The remembered contact points, shape (n, 2) (do not modify: it is kept)."""
+        if self._array is None:
+            self._array = np.asarray(self._xy, dtype=np.float64).reshape(-1, 2)
+        return self._array
 
     def forget_seen_through(self, scan: LaserScan, pose: Pose2D) -> None:
         """Drop contact points the scan sees past by more than `SEEN_THROUGH_M` (a stuck
@@ -112,6 +116,7 @@ class ContactLayer:
         if not keep.all():
             self._xy = [xy for xy, k in zip(self._xy, keep, strict=True) if k]
             self._t = [t for t, k in zip(self._t, keep, strict=True) if k]
+            self._array = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -283,20 +288,34 @@ def memory_nearest_along(
     pts: np.ndarray, t: np.ndarray, boxes: np.ndarray, t_min: float, m: Motion, reach_m: float
 ) -> float:  # pragma: no cover - compiled
     """`points_nearest_along` over a `ScanMemory`'s buffer, skipping its chunks that hold no
-    point newer than `t_min` or lie farther than `reach_m` from the motion (inf then)."""
+    point newer than `t_min` or lie farther than `reach_m` (or than the nearest point so far)
+    from the motion (inf when none within `reach_m`)."""
     line = _polyline(m)
-    lx0, lx1 = np.min(line[:, 0]) - reach_m, np.max(line[:, 0]) + reach_m
-    ly0, ly1 = np.min(line[:, 1]) - reach_m, np.max(line[:, 1]) + reach_m
-    best = math.inf
+    x0, x1 = np.min(line[:, 0]), np.max(line[:, 0])
+    y0, y1 = np.min(line[:, 1]), np.max(line[:, 1])
+    # a circle around the polyline: a point farther from it than its radius + the best so far
+    # cannot be nearer (the cheap test before the exact one)
+    cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+    rad = 0.5 * math.hypot(x1 - x0, y1 - y0)
+    best = reach_m * reach_m
+    lim = (rad + reach_m) ** 2
     for k in range(boxes.shape[0]):
         b = boxes[k]
-        if b[T_MAX] < t_min or b[X0] > lx1 or b[X1] < lx0 or b[Y0] > ly1 or b[Y1] < ly0:
+        if b[T_MAX] < t_min:
+            continue
+        gx = max(0.0, b[X0] - x1, x0 - b[X1])
+        gy = max(0.0, b[Y0] - y1, y0 - b[Y1])
+        if gx * gx + gy * gy > best:
             continue
         for i in range(k * CHUNK, (k + 1) * CHUNK):
-            if t[i] >= t_min and pts[i, 0] == pts[i, 0]:
-                best = min(best, _to_polyline(line, pts[i, 0], pts[i, 1]))
-    d = math.sqrt(best)
-    return d if d <= reach_m else math.inf
+            px, py = pts[i, 0], pts[i, 1]
+            if t[i] < t_min or px != px or (px - cx) ** 2 + (py - cy) ** 2 > lim:
+                continue
+            d = _to_polyline(line, px, py)
+            if d < best:
+                best = d
+                lim = (rad + math.sqrt(d)) ** 2
+    return math.sqrt(best) if best < reach_m * reach_m else math.inf
 
 
 @numba.njit(cache=True)
