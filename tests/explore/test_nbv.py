@@ -16,7 +16,7 @@ from mazebot.plugins import make_strategy
 from mazebot.runner import RunSpec, run_episode
 from mazebot.world.model import Box, World
 
-P = PlanParams(lethal_m=0.20, tight_m=0.23, tight_cost=4.0, fast_m=0.49, comfort_m=0.5, comfort_penalty=4.0, fast_mps=0.25,
+P = PlanParams(lethal_m=0.20, tight_m=0.23, tight_cost=4.0, fast_m=0.49, fast_unknown_m=0.49, comfort_m=0.5, comfort_penalty=4.0, fast_mps=0.25,
                slow_mps=0.1, view_range_m=4.0, min_range_m=0.45, view_step_m=0.2, rays=72,
                look_s=3.0, decay_per_s=0.05, blind_m=0.4)  # fmt: skip
 

@@ -119,8 +119,9 @@ class NbvConfig(BaseModel):
     lethal_m: float = Field(0.20, gt=0, description="centre-to-obstacle distance never planned, m")
     tight_m: float = Field(0.23, gt=0, description="below this a cell is a squeeze, m")
     tight_cost: float = Field(4.0, ge=1, description="cost factor of a squeeze (only way in)")
-    fast_m: float = Field(
-        0.49, gt=0, description="centre clearance (known and unknown) for the top speed, m"
+    fast_m: float = Field(0.49, gt=0, description="centre clearance (known) for the top speed, m")
+    fast_unknown_m: float = Field(
+        0.49, gt=0, description="centre clearance from unknown cells for the top speed, m"
     )
     comfort_m: float = Field(0.42, gt=0, description="routes prefer this centre clearance, m")
     comfort_penalty: float = Field(1.5, ge=0, description="extra cost fraction at lethal_m")
@@ -136,6 +137,9 @@ class NbvConfig(BaseModel):
     replan_s: float = Field(1.0, gt=0, description="re-plan period, s")
     switch_gain: float = Field(1.3, ge=1, description="a new goal must score this much better")
     lookahead_m: float = Field(0.35, gt=0, description="pure-pursuit lookahead, m")
+    tight_turn_rad: float = Field(
+        0.35, gt=0, description="near obstacles: heading error above which it turns on the spot"
+    )
     goal_tolerance_m: float = Field(0.15, gt=0, description="goal reached within, m")
     progress_timeout_s: float = Field(10.0, gt=0, description="no progress → goal penalised, s")
     penalty_radius_m: float = Field(0.3, gt=0, description="penalised area around a failed goal")

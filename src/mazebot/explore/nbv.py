@@ -53,6 +53,51 @@ def sweep_angle(gains: np.ndarray, yaw_rad: float, fov_half_rad: float) -> float
     return ccw if ccw <= cw else -cw
 
 
+def clear_chord(
+    plan: ViewPlan,
+    x_m: float,
+    y_m: float,
+    pts: np.ndarray,
+    k: int,
+    j: int,
+    c_now_m: float,
+    lethal_m: float,
+) -> int:
+    """The farthest route point in `pts[k+1..j]` whose straight chord from the robot keeps the
+    clearance of the route up to it (2 cm slack; never less than lethal_m, nor than the robot's
+    own clearance now): pure pursuit must not cut the corner round a wall end."""
+    cl = np.array([plan.obstacle_clearance_at(float(x), float(y)) for x, y in pts[k : j + 1]])
+    route_min = np.minimum.accumulate(cl)
+    for jj in range(j, k, -1):
+        need = min(float(route_min[jj - k]) - 0.02, max(c_now_m, lethal_m))
+        ex, ey = float(pts[jj, 0]) - x_m, float(pts[jj, 1]) - y_m
+        n = int(math.hypot(ex, ey) / 0.025)
+        if all(
+            plan.obstacle_clearance_at(x_m + ex * i / n, y_m + ey * i / n) >= need
+            for i in range(2, n + 1)
+        ):
+            return jj
+    return min(k + 1, len(pts) - 1)
+
+
+def arc_clearance(
+    plan: ViewPlan, x_m: float, y_m: float, yaw_rad: float, v_mps: float, w_radps: float
+) -> float:
+    """The least obstacle clearance of the centre along 0.5 s of the arc (v, w)."""
+    out = math.inf
+    for i in range(1, 6):
+        t = 0.1 * i
+        a = yaw_rad + w_radps * t
+        if abs(w_radps) < 1e-6:
+            px, py = x_m + v_mps * t * math.cos(yaw_rad), y_m + v_mps * t * math.sin(yaw_rad)
+        else:
+            r = v_mps / w_radps
+            px = x_m + r * (math.sin(a) - math.sin(yaw_rad))
+            py = y_m - r * (math.cos(a) - math.cos(yaw_rad))
+        out = min(out, plan.obstacle_clearance_at(px, py))
+    return out
+
+
 class NbvExplorer:
     name: ClassVar[str] = "nbv"
 
@@ -67,7 +112,7 @@ class NbvExplorer:
     def reset(self, rng: np.random.Generator) -> None:
         c = self.cfg
         self.params = PlanParams(
-            lethal_m=c.lethal_m, tight_m=c.tight_m, tight_cost=c.tight_cost, fast_m=c.fast_m, comfort_m=c.comfort_m,
+            lethal_m=c.lethal_m, tight_m=c.tight_m, tight_cost=c.tight_cost, fast_m=c.fast_m, fast_unknown_m=c.fast_unknown_m, comfort_m=c.comfort_m,
             comfort_penalty=c.comfort_penalty, fast_mps=c.fast_mps, slow_mps=c.slow_mps,
             view_range_m=c.view_range_m, min_range_m=self.laser.range_min_m,
             view_step_m=c.view_step_m, rays=c.rays, look_s=c.look_s, blind_m=c.blind_m,
@@ -196,19 +241,31 @@ class NbvExplorer:
         d = np.hypot(pts[:, 0] - p.x_m, pts[:, 1] - p.y_m)
         k = int(np.argmin(d))
         # follow the route closely where it squeezes between obstacles
-        tight = self.plan.obstacle_clearance_at(p.x_m, p.y_m) < c.comfort_m
+        plan = self.plan
+        c_now = plan.obstacle_clearance_at(p.x_m, p.y_m)
+        tight = c_now < c.comfort_m
         ahead = np.flatnonzero(d[k:] >= (0.2 if tight else c.lookahead_m))
-        tx, ty = pts[k + ahead[0]] if len(ahead) else pts[-1]
+        j = k + int(ahead[0]) if len(ahead) else len(pts) - 1
+        tx, ty = pts[clear_chord(plan, p.x_m, p.y_m, pts, k, j, c_now, c.lethal_m)]
         err = wrap_angle(math.atan2(ty - p.y_m, tx - p.x_m) - p.yaw_rad)
-        if abs(err) > 0.6:
+        if abs(err) > (c.tight_turn_rad if tight else 0.6):
             return Twist(0.0, math.copysign(c.turn_radps, err))
         # top speed only where the robot and the next 0.5 m of route are in the fast zone
-        seg = pts[k : k + int(0.5 / self.plan.res_m) + 1]
-        fast = self.plan.clearance_at(p.x_m, p.y_m) >= c.fast_m - 0.03 and all(
-            self.plan.clearance_at(x, y) >= c.fast_m for x, y in seg
+        seg = pts[k : k + int(0.5 / plan.res_m) + 1]
+        fast = plan.clearance_at(p.x_m, p.y_m) >= c.fast_m - 0.03 and all(
+            plan.clearance_at(x, y) >= c.fast_m for x, y in seg
         )
         v = (c.fast_mps if fast and d_goal > 0.4 else c.slow_mps) * max(0.0, math.cos(err))
-        return Twist(v, float(np.clip(2.5 * err, -c.turn_radps, c.turn_radps)))
+        w = float(np.clip(2.5 * err, -c.turn_radps, c.turn_radps))
+        # never drive into remembered geometry: an arc that would bring the centre nearer than
+        # lethal_m (and nearer than now) becomes a turn on the spot towards the target
+        if (
+            v > 0
+            and abs(err) > 0.05
+            and arc_clearance(plan, p.x_m, p.y_m, p.yaw_rad, v, w) < min(c_now, c.lethal_m) - 0.005
+        ):
+            return Twist(0.0, math.copysign(c.turn_radps, err))
+        return Twist(v, w)
 
     def _fail_goal(self, t_s: float) -> None:
         c = self.cfg

@@ -47,7 +47,8 @@ class PlanParams:
     lethal_m: float  # centre-to-obstacle distance below which a cell is impassable
     tight_m: float  # below this a cell is a squeeze: passable, but only when there is no other way
     tight_cost: float  # cost factor of a squeeze cell
-    fast_m: float  # centre clearance (known and unknown) from which the top speed is allowed
+    fast_m: float  # centre clearance from known obstacles from which the top speed is allowed
+    fast_unknown_m: float  # … and from unknown cells (what is unseen may hold a wall's face)
     comfort_m: float  # routes prefer at least this clearance
     comfort_penalty: float  # extra cost fraction at the lethal edge
     fast_mps: float
@@ -83,6 +84,7 @@ class ViewPlan:
     res_m: float
     origin_x_m: float
     origin_y_m: float
+    unknown_slack_m: float = 0.0  # fast_m − fast_unknown_m: unknown may be this much nearer
 
     def _rc(self, x_m: float, y_m: float) -> tuple[int, int] | None:
         r = int((y_m - self.origin_y_m) // self.res_m) - self.row0
@@ -109,9 +111,12 @@ class ViewPlan:
         )
 
     def clearance_at(self, x_m: float, y_m: float) -> float:
-        """Centre distance to the nearest known obstacle or unknown cell (0 off the crop)."""
+        """Centre distance to the nearest known obstacle, or to the nearest unknown cell plus the
+        slack unknown is allowed (0 off the crop): compared with fast_m for the top speed."""
         rc = self._rc(x_m, y_m)
-        return 0.0 if rc is None else float(min(self.clearance_m[rc], self.unknown_m[rc]))
+        if rc is None:
+            return 0.0
+        return float(min(self.clearance_m[rc], self.unknown_m[rc] + self.unknown_slack_m))
 
     def obstacle_clearance_at(self, x_m: float, y_m: float) -> float:
         rc = self._rc(x_m, y_m)
@@ -211,7 +216,7 @@ def plan_views(
     xs = (np.arange(c0, c1) + 0.5) * res + grid.origin_x_m
     d_robot = np.hypot(xs[None, :] - pose.x_m, ys[:, None] - pose.y_m)
     passable = (clearance >= p.lethal_m) & ((data == FREE) | (unknown & (d_robot < p.blind_m)))
-    fast = (clearance >= p.fast_m) & (unk_m >= p.fast_m)
+    fast = (clearance >= p.fast_m) & (unk_m >= p.fast_unknown_m)
     per_m = np.where(fast, 1.0 / p.fast_mps, 1.0 / p.slow_mps)
     squeeze = np.clip((p.comfort_m - clearance) / max(p.comfort_m - p.lethal_m, 1e-6), 0.0, 1.0)
     factor = (1.0 + p.comfort_penalty * squeeze) * np.where(
@@ -260,4 +265,4 @@ def plan_views(
             if gains[i] > 0
         ]
     return ViewPlan(tuple(views), travel, parent, state, clearance, unk_m, r0, c0, res,
-                    grid.origin_x_m, grid.origin_y_m)  # fmt: skip
+                    grid.origin_x_m, grid.origin_y_m, p.fast_m - p.fast_unknown_m)  # fmt: skip
