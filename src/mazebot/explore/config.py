@@ -140,6 +140,18 @@ class NbvConfig(BaseModel):
     tight_turn_rad: float = Field(
         0.35, gt=0, description="near obstacles: heading error above which it turns on the spot"
     )
+    contact_memory_s: float = Field(
+        60.0, gt=0, description="a bump's contact points are planned round this long, s"
+    )
+    guard_memory_s: float = Field(
+        20.0, ge=0, description="scan returns kept for steering clear beside the view, s"
+    )
+    guard_edge_m: float = Field(
+        0.025, ge=0, description="the arc keeps the edge this far from remembered returns, m"
+    )
+    guard_map_edge_m: float = Field(
+        0.005, ge=0, description="… and from occupied map cells (less half their diagonal), m"
+    )
     goal_tolerance_m: float = Field(0.15, gt=0, description="goal reached within, m")
     progress_timeout_s: float = Field(10.0, gt=0, description="no progress → goal penalised, s")
     penalty_radius_m: float = Field(0.3, gt=0, description="penalised area around a failed goal")

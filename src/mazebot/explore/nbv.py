@@ -16,8 +16,12 @@ passages. It
 - after a bump remembers the contact point as an obstacle, backs off and penalises the goal; a
   goal without progress for `progress_timeout_s` is penalised too. Penalised views score a tenth
   for `penalty_s`: tried again later, from elsewhere, never dropped while the robot still fits;
-- says "done" when no reachable view would reveal `min_gain_cells` unknown cells, after one more
-  full look confirmed it.
+- says "done" when no reachable view would reveal `min_gain_cells` unknown cells, with the
+  contacts forgotten (they are kept `contact_memory_s` anyway: a bump in a narrow gap must not
+  close the way in), after one more full look confirmed it;
+- steers clear of what it saw: the pursuit target is the farthest route point whose chord keeps
+  the route's clearance (no cutting round a wall end), and every arc is checked against the
+  map, the contacts and the last scans beside the 60° view (`mazebot.explore.nbv_guard`).
 """
 
 from __future__ import annotations
@@ -29,6 +33,7 @@ import numpy as np
 
 from mazebot.explore.base import StrategyOutput, route_telemetry
 from mazebot.explore.config import NbvConfig
+from mazebot.explore.nbv_guard import ArcGuard
 from mazebot.explore.nbv_plan import PlanParams, View, ViewPlan, plan_views
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Observation, Twist, wrap_angle
@@ -80,24 +85,6 @@ def clear_chord(
     return min(k + 1, len(pts) - 1)
 
 
-def arc_clearance(
-    plan: ViewPlan, x_m: float, y_m: float, yaw_rad: float, v_mps: float, w_radps: float
-) -> float:
-    """The least obstacle clearance of the centre along 0.5 s of the arc (v, w)."""
-    out = math.inf
-    for i in range(1, 6):
-        t = 0.1 * i
-        a = yaw_rad + w_radps * t
-        if abs(w_radps) < 1e-6:
-            px, py = x_m + v_mps * t * math.cos(yaw_rad), y_m + v_mps * t * math.sin(yaw_rad)
-        else:
-            r = v_mps / w_radps
-            px = x_m + r * (math.sin(a) - math.sin(yaw_rad))
-            py = y_m - r * (math.cos(a) - math.cos(yaw_rad))
-        out = min(out, plan.obstacle_clearance_at(px, py))
-    return out
-
-
 class NbvExplorer:
     name: ClassVar[str] = "nbv"
 
@@ -106,7 +93,13 @@ class NbvExplorer:
     ) -> None:
         self.cfg = config
         self.laser = laser
-        self.contacts = ContactLayer(robot.radius_m)  # bumps remembered as obstacles
+        # bumps remembered as obstacles, for a while: a contact in a narrow gap must not close
+        # the way in for good
+        self.contacts = ContactLayer(robot.radius_m, config.contact_memory_s)
+        self.guard = ArcGuard(
+            laser, config.guard_memory_s, 4, robot.radius_m + config.guard_edge_m,
+            robot.radius_m, robot.radius_m + config.guard_map_edge_m,
+        )  # fmt: skip
         self.reset(rng)
 
     def reset(self, rng: np.random.Generator) -> None:
@@ -129,6 +122,7 @@ class NbvExplorer:
         self.next_plan_s = 0.0
         self.penalised: list[tuple[float, float, float, float]] = []  # x, y, radius, until
         self.contacts.reset()
+        self.guard.reset()
         self.backup_until_s = -1.0
         self.best_dist_m = math.inf  # least remaining travel to the goal so far, s
         self.progress_t_s = 0.0
@@ -137,6 +131,7 @@ class NbvExplorer:
     # -- the state machine ---------------------------------------------------------------
     def step(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> StrategyOutput:
         c = self.cfg
+        self.guard.observe(obs, t_s)
         if any(obs.bumpers) and t_s >= self.backup_until_s:
             self.backup_until_s = t_s + c.backup_s
             self.contacts.add(obs.pose, obs.bumpers, t_s)
@@ -154,7 +149,7 @@ class NbvExplorer:
                 return self._out(Twist(), "done")
             if self.mode == "look":
                 return self._out(self._turning(obs) or Twist(), "scanning")
-        return self._out(self._follow(obs, t_s), "exploring")
+        return self._out(self._follow(obs, grid, t_s), "exploring")
 
     def _turning(self, obs: Observation) -> Twist | None:
         yaw = obs.pose.yaw_rad
@@ -179,6 +174,12 @@ class NbvExplorer:
         plan = plan_views(grid, obs.pose, self.params, self.contacts.points(), pen)
         self.plan = plan
         views = [v for v in plan.views if v.gain >= c.min_gain_cells]
+        if not views and len(self.contacts):
+            # nothing left but perhaps behind a contact: forget the contacts and look again
+            self.contacts.reset()
+            plan = plan_views(grid, obs.pose, self.params, (), pen)
+            self.plan = plan
+            views = [v for v in plan.views if v.gain >= c.min_gain_cells]
         if not views:
             self.goal, self.path = None, []
             if self.confirmed:
@@ -221,7 +222,7 @@ class NbvExplorer:
         else:
             self.mode = "plan"
 
-    def _follow(self, obs: Observation, t_s: float) -> Twist:
+    def _follow(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> Twist:
         c, p = self.cfg, obs.pose
         if self.goal is None or not self.path or self.plan is None:
             self.mode = "plan"
@@ -257,15 +258,11 @@ class NbvExplorer:
         )
         v = (c.fast_mps if fast and d_goal > 0.4 else c.slow_mps) * max(0.0, math.cos(err))
         w = float(np.clip(2.5 * err, -c.turn_radps, c.turn_radps))
-        # never drive into remembered geometry: an arc that would bring the centre nearer than
-        # lethal_m (and nearer than now) becomes a turn on the spot towards the target
-        if (
-            v > 0
-            and abs(err) > 0.05
-            and arc_clearance(plan, p.x_m, p.y_m, p.yaw_rad, v, w) < min(c_now, c.lethal_m) - 0.005
-        ):
-            return Twist(0.0, math.copysign(c.turn_radps, err))
-        return Twist(v, w)
+        # never drive into remembered geometry (the map, the contacts, the last scans beside
+        # the view: the map may lag or be off): the nearest clear arc, or a turn on the spot
+        return self.guard.steer(
+            obs, grid, self.contacts.array(), Twist(v, w), 0.5, c.turn_radps, err
+        )
 
     def _fail_goal(self, t_s: float) -> None:
         c = self.cfg

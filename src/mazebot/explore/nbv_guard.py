@@ -1,0 +1,124 @@
+"""The strategy's own look beside the 60° view: never steer into what the last scans showed.
+
+The map lags the scans (a wall's flank seen a second ago may not be an occupied cell yet, and a
+drifted map holds it a few centimetres off), and the Kinect sees 60° ahead only: what is beside
+the robot is remembered, not seen. `ArcGuard` keeps the scan returns of the last `horizon_s`
+seconds in the odometry frame (`mazebot.scan_memory`, the governor's memory kind, as the obstacle
+memory layers it: `mazebot.obstacle_memory`) and, for a wanted (v, w), checks the next
+`lookahead_s` of the arc against them: when the centre would come nearer than `min_m` to a
+return (and nearer than it is now), it tries the yaw rates nearest the wanted one, and turns on
+the spot (a round robot's turn touches nothing it does not touch already) when none is clear.
+Pure: time arrives with each call.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mazebot.mapping.grid import OccupancyGrid
+from mazebot.msgs import Observation, Pose2D, Twist
+from mazebot.obstacle_memory import (
+    GridQuery,
+    Motion,
+    ScanGeometry,
+    grid_nearest_along,
+    memory_nearest_along,
+    points_nearest_along,
+    scan_points,
+)
+from mazebot.scan_memory import ScanMemory
+from mazebot.sections import LaserConfig
+
+_DW_RADPS = (0.0, 0.3, -0.3, 0.6, -0.6, 1.0, -1.0)  # tried in this order, nearest first
+_REACH_M = 0.6  # memory chunks farther than this from the arc are skipped
+
+
+class ArcGuard:
+    def __init__(
+        self,
+        laser: LaserConfig,
+        horizon_s: float,
+        stride: int,
+        min_m: float,
+        radius_m: float,
+        map_min_m: float,
+    ) -> None:
+        self.geometry = ScanGeometry(
+            laser.angle_min_rad, laser.angle_increment_rad, laser.range_min_m,
+            laser.range_max_m, laser.mount_x_m, False,
+        )  # fmt: skip
+        self.horizon_s, self.stride, self.min_m = horizon_s, stride, min_m
+        self.query = GridQuery(_REACH_M, radius_m, False)
+        self.map_min_m = map_min_m
+        self.reset()
+
+    def reset(self) -> None:
+        self.memory = ScanMemory(self.horizon_s)
+        self.now = np.zeros((0, 2))
+        self.t_s = 0.0
+
+    def observe(self, obs: Observation, t_s: float) -> None:
+        """Fold in this tick's scan (remembered when new, every `stride`-th beam)."""
+        self.t_s = t_s
+        scan, p = obs.scan, obs.odom.pose
+        if scan is None or not len(scan.ranges):
+            self.now = np.zeros((0, 2))
+            return
+        pts = scan_points(np.asarray(scan.ranges, dtype=np.float64), self.geometry,
+                          p.x_m, p.y_m, p.yaw_rad)  # fmt: skip
+        self.now = pts[np.isfinite(pts[:, 0])]
+        if obs.scan_is_new:
+            kept = pts[:: self.stride]
+            self.memory.add(t_s, kept[np.isfinite(kept[:, 0])])
+
+    def nearest_m(self, pose: Pose2D, length_m: float, curvature_per_m: float) -> float:
+        """The least centre distance to a remembered or current return along an arc (odometry
+        frame; inf when none)."""
+        m = Motion(pose.x_m, pose.y_m, pose.yaw_rad, length_m, curvature_per_m, 4)
+        sm = self.memory
+        mem = memory_nearest_along(sm.pts, sm.t, sm.boxes, self.t_s - sm.horizon_s, m, _REACH_M)
+        now = points_nearest_along(self.now, np.zeros(len(self.now)), 0.0, m)
+        return float(min(mem, now))
+
+    def map_nearest_m(
+        self, grid: OccupancyGrid, contacts: np.ndarray, pose: Pose2D, length_m: float,
+        curvature_per_m: float,
+    ) -> float:  # fmt: skip
+        """The least centre distance to an occupied map cell's surface (its centre less half a
+        cell's diagonal) or a remembered contact along an arc (map frame)."""
+        m = Motion(pose.x_m, pose.y_m, pose.yaw_rad, length_m, curvature_per_m, 4)
+        occ, _ = grid_nearest_along(
+            grid.data, grid.origin_x_m, grid.origin_y_m, grid.resolution_m, m, self.query
+        )
+        hit = points_nearest_along(contacts, np.zeros(len(contacts)), 0.0, m)
+        return float(min(occ, hit))
+
+    def steer(
+        self, obs: Observation, grid: OccupancyGrid, contacts: np.ndarray, twist: Twist,
+        lookahead_s: float, max_radps: float, err_rad: float,
+    ) -> Twist:  # fmt: skip
+        """`twist` if its arc keeps clear of the scans' returns (odometry frame) and of the
+        map and contacts (map frame), else the nearest clear yaw rate at the same speed, else a
+        turn on the spot towards `err_rad` (the target's bearing). Where the robot is nearer
+        than a layer's minimum already, an arc may not bring it nearer still."""
+        v, w = twist.linear_x, twist.angular_z
+        if v <= 0.0:
+            return twist
+        po, pm = obs.odom.pose, obs.pose
+        here = self.nearest_m(po, 0.0, 0.0)
+        here_map = self.map_nearest_m(grid, contacts, pm, 0.0, 0.0)
+        need = self.min_m if here >= self.min_m else here - 0.001
+        need_map = self.map_min_m if here_map >= self.map_min_m else here_map - 0.001
+        length = v * lookahead_s
+        for dw in _DW_RADPS:
+            w2 = float(np.clip(w + dw, -max_radps, max_radps))
+            if dw != 0.0 and w2 == w:
+                continue
+            if (
+                self.nearest_m(po, length, w2 / v) >= need
+                and self.map_nearest_m(grid, contacts, pm, length, w2 / v) >= need_map
+            ):
+                return Twist(v, w2)
+        return Twist(0.0, math.copysign(max_radps, err_rad))

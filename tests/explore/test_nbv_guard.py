@@ -1,0 +1,89 @@
+"""`nbv` steering: the arc guard (remembered scans and the map beside the view) and the pursuit
+chord that must not cut a corner."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mazebot.explore.nbv import clear_chord
+from mazebot.explore.nbv_guard import ArcGuard
+from mazebot.mapping.grid import OccupancyGrid
+from mazebot.msgs import Observation, Odometry, Pose2D, Twist
+from mazebot.sections import LaserConfig
+
+R = 0.178
+
+
+def _guard(wall: np.ndarray) -> ArcGuard:
+    g = ArcGuard(LaserConfig(), 20.0, 4, R + 0.025, R, R + 0.005)
+    g.memory.add(0.0, wall)  # seen earlier, now beside the 60° view
+    g.t_s = 1.0
+    return g
+
+
+def _free_grid() -> OccupancyGrid:
+    return OccupancyGrid(0.05, -2.5, -2.5, np.zeros((100, 100), np.int8))
+
+
+def _obs() -> Observation:
+    return Observation(1.0, Odometry(1.0, Pose2D()), None, False, (False,) * 3, Pose2D())
+
+
+def _wall(x0: float, x1: float, y: float) -> np.ndarray:
+    xs = np.arange(x0, x1, 0.01)
+    return np.column_stack([xs, np.full(len(xs), y)])
+
+
+def test_an_arc_into_a_remembered_wall_beside_the_view_is_bent_away() -> None:
+    g = _guard(_wall(-0.5, 1.0, 0.21))  # a wall on the left, 3 cm from the edge
+    out = g.steer(_obs(), _free_grid(), np.zeros((0, 2)), Twist(0.1, 0.8), 0.5, 1.2, 0.3)
+    assert out.linear_x == 0.1 and out.angular_z < 0.8
+    # the arc it chose keeps the edge 2.5 cm off the wall
+    assert g.nearest_m(Pose2D(), 0.05, out.angular_z / 0.1) >= R + 0.025
+    # the same arc with nothing remembered is left alone
+    free = _guard(np.zeros((0, 2)))
+    out = free.steer(_obs(), _free_grid(), np.zeros((0, 2)), Twist(0.1, 0.8), 0.5, 1.2, 0.3)
+    assert out == Twist(0.1, 0.8)
+
+
+def test_blocked_every_way_it_turns_on_the_spot_towards_the_target() -> None:
+    wall = np.column_stack([np.full(100, 0.21), np.linspace(-0.5, 0.5, 100)])  # just ahead
+    g = _guard(wall)
+    out = g.steer(_obs(), _free_grid(), np.zeros((0, 2)), Twist(0.1, 0.0), 0.5, 1.2, -0.2)
+    assert out.linear_x == 0.0 and out.angular_z == -1.2
+
+
+def test_an_occupied_map_cell_in_the_arc_counts_as_well() -> None:
+    grid = _free_grid()
+    grid.data[50:52, 53:60] = 100  # cells 0.15-0.5 m ahead, beside the centre line
+    g = _guard(np.zeros((0, 2)))
+    out = g.steer(_obs(), grid, np.zeros((0, 2)), Twist(0.1, 0.0), 0.5, 1.2, 0.1)
+    assert out.linear_x == 0.0 or out.angular_z != 0.0
+    # a remembered contact point does too
+    hit = np.array([[0.22, 0.0]])
+    out = g.steer(_obs(), _free_grid(), hit, Twist(0.1, 0.0), 0.5, 1.2, 0.1)
+    assert out.linear_x == 0.0 and out.angular_z > 0
+
+
+class _PointObstacle:
+    """A plan stand-in: clearance to one point obstacle."""
+
+    def __init__(self, x: float, y: float) -> None:
+        self.x, self.y = x, y
+
+    def obstacle_clearance_at(self, x_m: float, y_m: float) -> float:
+        return math.hypot(x_m - self.x, y_m - self.y)
+
+
+def test_the_pursuit_chord_does_not_cut_the_corner_round_a_wall_end() -> None:
+    plan = _PointObstacle(0.2, 0.25)  # the wall end inside the route's corner
+    route = [(0.05 * i, 0.0) for i in range(9)] + [(0.4, 0.05 * i) for i in range(1, 9)]
+    pts = np.asarray(route)
+    j = clear_chord(plan, 0.0, 0.0, pts, 0, len(pts) - 1, 0.3, 0.2)  # type: ignore[arg-type]
+    assert 0 < j < len(pts) - 1  # not the far end: its chord passes 5 cm from the wall end
+    tx, ty = pts[j]
+    least = min(plan.obstacle_clearance_at(tx * s, ty * s) for s in np.linspace(0, 1, 50))
+    route_least = min(plan.obstacle_clearance_at(x, y) for x, y in route[: j + 1])
+    assert least >= route_least - 0.02 - 1e-9
