@@ -3,6 +3,7 @@
     .venv/bin/python benchmarks/strategies_bench.py [--seeds 1-20] [--gazebo-seeds 1-3]
         [--kinds spiral,dense,corridors] [--kind-seeds 1-20] [--time 480] [--jobs 2]
         [--strategies nbv,explore_lite,grid] [--mappers slam] [--out bench/strategies]
+        [--interleave]
 
 A thin wrapper over `mazebot bench`: the options become a suite (written to
 `OUT/strategies.yaml`) of random contest mazes (`random:SEEDS`), the course's Gazebo worlds
@@ -77,11 +78,26 @@ CLASSES = {"random": "contest"}  # bench world class -> this table's class names
 
 
 def suite(a: argparse.Namespace) -> dict[str, Any]:
-    """The sweep as a `mazebot bench` suite (the same options as before the move)."""
-    worlds: list[Any] = [f"random:{a.seeds}"] if a.seeds else []
-    if a.gazebo_seeds and sorted(GAZEBO.glob("*.world")):
-        worlds.append({"source": str(GAZEBO), "seeds": a.gazebo_seeds})
-    worlds += [f"random-{k}:{a.kind_seeds}" for k in filter(None, a.kinds.split(","))]
+    """The sweep as a `mazebot bench` suite (the same options as before the move). With
+    `--interleave` the worlds come round-robin over the classes, seed by seed (contest 1, course
+    start 1, spiral 1, ..., contest 2, ...), so a sweep cut short has covered every class."""
+    gazebo = a.gazebo_seeds and sorted(GAZEBO.glob("*.world"))
+    kinds = [k for k in a.kinds.split(",") if k]
+    if not a.interleave:
+        worlds: list[Any] = [f"random:{a.seeds}"] if a.seeds else []
+        if gazebo:
+            worlds.append({"source": str(GAZEBO), "seeds": a.gazebo_seeds})
+        worlds += [f"random-{k}:{a.kind_seeds}" for k in kinds]
+    else:
+        from mazebot.bench.worlds import parse_seeds
+
+        lists: list[list[Any]] = [
+            [f"random:{i}" for i in parse_seeds(a.seeds)] if a.seeds else [],
+            [{"source": str(GAZEBO), "seeds": str(i)} for i in parse_seeds(a.gazebo_seeds)]
+            if gazebo
+            else [],
+        ] + [[f"random-{k}:{i}" for i in parse_seeds(a.kind_seeds)] for k in kinds]
+        worlds = [ws[i] for i in range(max(map(len, lists))) for ws in lists if i < len(ws)]
     return {"name": "strategies", "worlds": worlds, "strategies": a.strategies.split(","),
             "mappers": a.mappers.split(","), "time": a.time}  # fmt: skip
 
@@ -100,6 +116,8 @@ def main() -> None:
     ap.add_argument("--kinds", default="", help="generator classes, e.g. spiral,dense,corridors")
     ap.add_argument("--kind-seeds", default="1-20", help="seeds per generator class")
     ap.add_argument("--time", type=float, default=480.0, help="robot time per run, s")
+    ap.add_argument("--interleave", action="store_true",
+                    help="worlds round-robin over the classes (a cut-short sweep covers all)")  # fmt: skip
     ap.add_argument("--jobs", type=int, default=2, help="worker processes")
     ap.add_argument("--strategies", default="nbv,explore_lite,grid")
     ap.add_argument("--mappers", default="slam")

@@ -147,7 +147,7 @@ class NbvConfig(BaseModel):
         20.0, ge=0, description="scan returns kept for steering clear beside the view, s"
     )
     guard_edge_m: float = Field(
-        0.025, ge=0, description="the arc keeps the edge this far from remembered returns, m"
+        0.04, ge=0, description="the arc keeps the edge this far from remembered returns, m"
     )
     guard_map_edge_m: float = Field(
         0.005, ge=0, description="… and from occupied map cells (less half their diagonal), m"
