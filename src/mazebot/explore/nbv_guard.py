@@ -23,6 +23,7 @@ from mazebot.obstacle_memory import (
     GridQuery,
     Motion,
     ScanGeometry,
+    SeenView,
     grid_nearest_along,
     memory_nearest_along,
     points_nearest_along,
@@ -33,6 +34,7 @@ from mazebot.sections import LaserConfig
 
 _DW_RADPS = (0.0, 0.3, -0.3, 0.6, -0.6, 1.0, -1.0)  # tried in this order, nearest first
 _REACH_M = 0.6  # memory chunks farther than this from the arc are skipped
+_NO_SEEN = SeenView(np.zeros((1, 1)), 0.0, 1.0, math.inf, 1.0, 0.0, 0.0, 0.0)  # occupied only
 
 
 class ArcGuard:
@@ -90,7 +92,7 @@ class ArcGuard:
         cell's diagonal) or a remembered contact along an arc (map frame)."""
         m = Motion(pose.x_m, pose.y_m, pose.yaw_rad, length_m, curvature_per_m, 4)
         occ, _ = grid_nearest_along(
-            grid.data, grid.origin_x_m, grid.origin_y_m, grid.resolution_m, m, self.query
+            grid.data, grid.origin_x_m, grid.origin_y_m, grid.resolution_m, m, self.query, _NO_SEEN
         )
         hit = points_nearest_along(contacts, np.zeros(len(contacts)), 0.0, m)
         return float(min(occ, hit))
