@@ -238,11 +238,22 @@ def test_a_remembered_contact_blocks_motion_into_it_but_not_turning_or_backing_o
     assert out.state == "ok" and out.twist.linear_x == 0.05
 
 
-def test_a_wall_in_the_map_beside_the_view_blocks_an_arc_into_it():
+def test_a_wall_seen_moments_ago_beside_the_view_blocks_an_arc_into_it():
     g = Governor(governor_sections(CFG))
-    # a wall on the left, outside the 60° view, 1-2 cm from the edge (as the map holds it)
-    grid = with_box(free_grid(), -1.0, 1.0, 0.178 + 0.02, 0.5)
-    out = g.step(obs(0.0), grid, Twist(0.09, 3.0), 0.0)  # a tight left arc into the wall
+    grid = free_grid()
+    # a wall across y = 0.198 (2 cm from the edge once the robot stands at the origin), seen
+    # head-on from 0.3 m back: the scan's centre beams return at 0.585 m
+    back = Pose2D(0.0, -0.3, math.pi / 2)
+    r = np.full(CFG.laser.beams, np.nan)
+    r[310:330] = 0.585
+    g.step(obs(0.0, pose=back, scan=make_scan(0.0, ranges=r)), grid, Twist(), 0.0)
+    # now at the origin facing +x: the wall is beside the view, only the memory holds it
+    out = g.step(obs(0.1), grid, Twist(0.09, 3.0), 0.1)  # a tight left arc into it
     assert out.state == "blocked" and out.twist.linear_x == 0.0
-    out = g.step(obs(0.1), grid, Twist(0.09, -1.0), 0.1)  # arcing away from it
+    assert out.telemetry["blocked_bumper"] == 0  # the left bumper would close
+    out = g.step(obs(0.2), grid, Twist(0.09, -1.0), 0.2)  # arcing away from it
     assert out.state != "blocked" and out.twist.linear_x > 0
+    # returns older than contact_memory_s no longer block (they carry odometry drift)
+    t = CFG.safety.contact_memory_s + 0.5
+    out = g.step(obs(t), grid, Twist(0.09, 3.0), t)
+    assert out.state != "blocked"

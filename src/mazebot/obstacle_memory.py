@@ -93,6 +93,10 @@ class ContactLayer:
         """The remembered contact points (x, y), oldest first."""
         return tuple(self._xy)
 
+    def times(self) -> np.ndarray:
+        """When each contact point was remembered, s (as `array`'s rows)."""
+        return np.asarray(self._t, dtype=np.float64)
+
     def array(self) -> np.ndarray:
         """The remembered contact points, shape (n, 2) (do not modify: it is kept)."""
         if self._array is None:
@@ -408,10 +412,12 @@ class ObstacleMemory:
         grid: OccupancyGrid,
         query: GridQuery,
         t_s: float,
+        memory_s: float | None = None,
     ) -> LayerDistances:
         """The least centre distance to each layer over one stretch of motion, given in the map
         frame (for the map layer) and in the odometry frame (for the others); the map's and the
-        memory's only within `query.reach_m` (inf beyond)."""
+        memory's only within `query.reach_m` (inf beyond); the memory's returns of the last
+        `memory_s` (default: its whole horizon), and so the contacts."""
         # map -> odometry: the rotation and shift that take the map pose onto the odometry pose
         rot = odom_motion.yaw_rad - map_motion.yaw_rad
         c, sn = math.cos(rot), math.sin(rot)
@@ -426,11 +432,11 @@ class ObstacleMemory:
         )  # fmt: skip
         now = points_nearest_along(self._now, self._now_t, 0.0, odom_motion)
         sm = self.scans
-        mem = memory_nearest_along(
-            sm.pts, sm.t, sm.boxes, t_s - sm.horizon_s, odom_motion, query.reach_m
-        )
-        cts = self.contacts.array()
-        hit = points_nearest_along(cts, np.zeros(len(cts)), 0.0, odom_motion)
+        span = sm.horizon_s if memory_s is None else min(memory_s, sm.horizon_s)
+        mem = memory_nearest_along(sm.pts, sm.t, sm.boxes, t_s - span, odom_motion, query.reach_m)
+        cts = self.contacts
+        recent = -math.inf if memory_s is None else t_s - memory_s
+        hit = points_nearest_along(cts.array(), cts.times(), recent, odom_motion)
         return LayerDistances(occ, unk, now, mem, hit)
 
     def clearance_m(

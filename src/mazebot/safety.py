@@ -31,7 +31,9 @@ the twist to send and why. Guarantees, in priority order:
    (``limited``).
 7. ``blocked`` — motion whose stopping distance (``horizon_ticks`` at the commanded speed plus
    braking to a stop) along the commanded arc would bring the edge within
-   ``contact_margin_m`` of a remembered obstacle (scan, memory, contacts, occupied map cells),
+   ``contact_margin_m`` of an obstacle sure at that range (the current scan, the contacts and
+   scan returns of the last ``contact_memory_s``; older returns and the map drift by
+   centimetres),
    and nearer than it is now (by 5 mm), is refused; turning in place is allowed (the disc sweeps nothing).
    The contacts are where a bumper closed (`mazebot.obstacle_memory`). Forward motion blocked
    names the bumper that would close (``blocked_bumper`` in the telemetry: left for a tight
@@ -111,7 +113,7 @@ class Governor:
     # -- helpers -------------------------------------------------------------------------
     def _distances(
         self, obs: Observation, grid: OccupancyGrid, length_m: float, curvature: float,
-        t_s: float, beyond_m: float,
+        t_s: float, beyond_m: float, memory_s: float | None = None,
     ) -> LayerDistances:  # fmt: skip
         """The least centre distance per layer along `length_m` of travel (map layer: cells
         within `beyond_m` + the robot's radius of the centre)."""
@@ -125,23 +127,28 @@ class Governor:
         return self.memory.nearest_obstacle_along(
             Motion(p.x_m, p.y_m, p.yaw_rad, length_m, curvature, n),
             Motion(q.x_m, q.y_m, q.yaw_rad, length_m, curvature, n),
-            grid, query, t_s,
+            grid, query, t_s, memory_s,
         )  # fmt: skip
 
     def _solid_along(
         self, obs: Observation, grid: OccupancyGrid, v: float, curv: float, t_s: float
     ) -> tuple[float, float]:
-        """(along, here): the edge's least distance to a remembered obstacle (scan, memory,
-        contacts, occupied map cells) over the stopping distance of speed `v`, and where it
-        stands."""
+        """(along, here): the edge's least distance to a remembered obstacle that is sure at
+        this range (the current scan, the contacts and scan returns of the last
+        ``contact_memory_s``: older returns and the map carry centimetres of drift, a contact
+        spread over a bumper's span is partly where nothing is) over the stopping distance of
+        speed `v`, and where it stands."""
         c = self.config
         stop = c.safety.horizon_ticks * abs(v) * c.sim.dt_s
         stop += v * v / (2.0 * c.robot.accel_linear_mps2)
         r = c.robot.radius_m
         out = []
         for length in (math.copysign(stop, v), 0.0):
-            d = self._distances(obs, grid, length, curv, t_s, stop + c.safety.contact_margin_m)
-            out.append(min(d.scan_m, d.map_occupied_m, d.memory_m, d.contacts_m) - r)
+            d = self._distances(
+                obs, grid, length, curv, t_s, stop + c.safety.contact_margin_m,
+                c.safety.contact_memory_s,
+            )  # fmt: skip
+            out.append(min(d.scan_m, d.memory_m, d.contacts_m) - r)
         return out[0], out[1]
 
     def _braking_m(self, v0: float) -> float:
@@ -256,7 +263,7 @@ class Governor:
             along, here = self._solid_along(obs, grid, v, curv, t_s)
             if along < sc.contact_margin_m and along < here - BLOCK_TOLERANCE_M:
                 # the side it would touch, for the strategy's bump handling (`blocked_bumper`)
-                side = 0 if curv * v > BLOCK_SIDE_CURV else 2 if curv * v < -BLOCK_SIDE_CURV else 1
+                side = 0 if curv > BLOCK_SIDE_CURV else 2 if curv < -BLOCK_SIDE_CURV else 1
                 tele["blocked_bumper"] = side if v > 0 else None
                 v = 0.0
                 state = "blocked"

@@ -34,6 +34,11 @@ class SafetyConfig(BaseModel):
         ge=0,
         description="no motion that would bring the edge this near a remembered obstacle, m",
     )
+    contact_memory_s: float = Field(
+        2.0,
+        ge=0,
+        description="contacts and scan returns this recent (and the scan) block motion, s",
+    )
     memory_s: float = Field(
         30.0, ge=0, description="scan returns remembered in the odometry frame this long, s"
     )
