@@ -5,7 +5,8 @@
 
 Every (log, seed) runs the real command line, `mazebot slam LOG --relations LOG.relations`, in a
 fresh process (so the wall time includes start-up and loading numba's cache, as a user sees it),
-then reads DIR/slam.json. Prints a Markdown table for docs/benchmarks.md; `--out` writes every
+then reads DIR/slam.json; CPU time is the child process's (user + system, start-up included),
+the load average is the machine's when the run ended. Prints a Markdown table for docs/benchmarks.md; `--out` writes every
 run's numbers as JSON (atomically).
 """
 
@@ -15,6 +16,7 @@ import argparse
 import json
 import os
 import platform
+import resource
 import subprocess
 import sys
 import tempfile
@@ -37,7 +39,10 @@ def run(
         cmd += ["--particles", str(particles)]
     if backend is not None:
         cmd += ["--backend", backend]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     p = subprocess.run(cmd, capture_output=True, text=True)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu_s = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
     if p.returncode != 0:
         raise SystemExit(f"{log}: mazebot slam failed: {p.stderr.strip()}")
     rep = json.loads((out / "slam.json").read_text())
@@ -46,7 +51,7 @@ def run(
         "log": log.stem, "seed": seed, "backend": rep.get("backend", "rbpf"),
         "particles": rep["settings"]["particles"] if rep.get("backend") != "graph" else "-",
         "closures": rep.get("loop_closures", {}).get("kept", 0),
-        "wall_s": rep["wall_time_s"],
+        "wall_s": rep["wall_time_s"], "cpu_s": round(cpu_s, 1), "load": os.getloadavg()[0],
         "peak_mb": rep["peak_memory_mb"], "updates": rep["processed_scans"], "scans": rep["scans"],
         "trans_m": r["trans_mean_m"], "trans_std_m": r["trans_std_m"],
         "rot_deg": r["rot_mean_deg"], "rot_std_deg": r["rot_std_deg"], "relations": r["used"],
@@ -75,14 +80,14 @@ def main() -> None:
         f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}\n"
     )
     print(
-        "| log | back end | seed | particles | updates / scans | closures kept | translational (m) | rotational (deg) | wall (s) | peak memory (MB) |"
+        "| log | back end | seed | particles | updates / scans | closures kept | translational (m) | rotational (deg) | CPU (s) | wall (s) at load | peak memory (MB) |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(
             f"| {r['log']} | {r['backend']} | {r['seed']} | {r['particles']} | {r['updates']} / {r['scans']} | {r['closures']} | "
             f"{r['trans_m']:.3f} ± {r['trans_std_m']:.3f} | {r['rot_deg']:.2f} ± {r['rot_std_deg']:.2f} | "
-            f"{r['wall_s']:.1f} | {r['peak_mb']:.0f} |"
+            f"{r['cpu_s']:.1f} | {r['wall_s']:.1f} at {r['load']:.1f} | {r['peak_mb']:.0f} |"
         )
     for name in a.logs.split(","):
         rs = [r for r in rows if r["log"] == name]
