@@ -40,7 +40,6 @@ from mazebot.safety import Governor, GovernorOutput
 from mazebot.safety_faults import FaultGuard
 
 MAP_EPOCH = 1_000_000_000  # map_version step when a new map replaces a lost one
-RELOC_RETRY_S = 20.0  # lost again this soon after re-localising: start a new map instead
 
 
 @dataclass(frozen=True, slots=True)
@@ -108,6 +107,7 @@ class Brain:
         self._scan_is_new = False
         self._odom_fault: str | None = None
         self._lost_reason = ""
+        self._reloc_unconfirmed = False  # accepted, and no scan has agreed with the map since
         self.maps_lost: list[dict[str, Any]] = []  # {"t_s", "reason"} per lost map
         self.reloc = Relocaliser(rc, config.laser.mount_x_m)
         self.relocalisations: list[dict[str, Any]] = []  # every attempt, accepted or not
@@ -138,7 +138,10 @@ class Brain:
         if scan is not None and not self.needs_truth:
             moved = odom.pose if self.odom is None else odom.pose.relative_to(self.odom.pose)
             predicted = moved if self.odom is None else self.pose.compose(moved)
-            self.trust.update(odom.stamp_s, scan, predicted, self.mapper.grid())
+            rep = self.trust.update(odom.stamp_s, scan, predicted, self.mapper.grid())
+            frac = rep.contradicting_frac
+            if frac is not None and frac < 0.5 * self.config.recovery.trust_suspect_frac:
+                self._reloc_unconfirmed = False  # a scan has agreed with the map since
         self.odom = odom
         self.pose = self.mapper.update(odom, scan, truth if self.needs_truth else None)
         if scan is not None:
@@ -161,24 +164,26 @@ class Brain:
         self.mapper.relocalise(res.pose, self.odom)
         self.pose = res.pose
         self.trust.reset()
+        self._reloc_unconfirmed = True
         if self.strategy is not None:
             self.strategy.reset(self._streams.strategy)
         return None
 
-    def _can_relocalise(self, t_s: float) -> bool:
-        """Enabled, the mapper can move its pose, and no accepted re-localisation was undone
-        within RELOC_RETRY_S (a wrong one: then the map itself is in doubt)."""
-        last_ok = max((r["t_s"] for r in self.relocalisations if r["accepted"]), default=-1e9)
+    def _can_relocalise(self) -> bool:
+        """Enabled, the mapper can move its pose, and the last accepted re-localisation was
+        confirmed — a scan agreed with the map after it. Lost again before that, it was wrong
+        (or the map is): then a new map."""
         return (
             self.config.recovery.reloc_enabled
             and self.odom is not None
             and hasattr(self.mapper, "relocalise")
-            and t_s - last_ok > RELOC_RETRY_S
+            and not self._reloc_unconfirmed
         )
 
     def _lose_map(self, t_s: float, reason: str) -> None:
         """Say the map is lost, start a new one from here, restart the strategy on it."""
         self.maps_lost.append({"t_s": round(t_s, 3), "reason": reason})
+        self._reloc_unconfirmed = False
         self.mapper = make_mapper(self.mapper_name, self.config, self._streams.mapper)
         if self.strategy is not None:
             self.strategy.reset(self._streams.strategy)
@@ -201,7 +206,7 @@ class Brain:
             lost = self._relocalise(t_s, self._lost_reason)
             trust = self.trust.report
         elif trust.state == "lost" and not self.reloc.active:
-            if self._can_relocalise(t_s):
+            if self._can_relocalise():
                 assert self.odom is not None
                 self._lost_reason = trust.reason
                 self.reloc.start(t_s, self.odom.pose, self.pose, self.mapper.grid())

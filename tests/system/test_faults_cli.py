@@ -94,11 +94,13 @@ def test_every_preset_runs_to_the_end_with_every_output(tmp_path: Path, preset: 
 KIDNAP = "version: 1\nfaults:\n  - {kind: kidnap, at_s: 12, distance_m: 0.8, direction_deg: 180, turn_deg: 25}\n"
 
 
-def kidnapped(tmp_path: Path, *config: str) -> tuple[subprocess.CompletedProcess[str], Path]:
+def kidnapped(
+    tmp_path: Path, *config: str, faults: str = KIDNAP, time_s: int = 30
+) -> tuple[subprocess.CompletedProcess[str], Path]:
     f = tmp_path / "kidnap.yaml"
-    f.write_text(KIDNAP)
+    f.write_text(faults)
     out = tmp_path / "k"
-    p = run("run", "--seed", "2", "--time", "30", "--faults", str(f), "--out", str(out),
+    p = run("run", "--seed", "2", "--time", str(time_s), "--faults", str(f), "--out", str(out),
             *config, cwd=tmp_path)  # fmt: skip
     assert p.returncode == 0, p.stderr
     return p, out
@@ -110,19 +112,23 @@ def moves_within_5_s(out: Path, after_s: float) -> bool:
 
 
 def test_a_kidnapped_robot_re_localises_in_its_map_and_moves_on(tmp_path: Path) -> None:
-    p, out = kidnapped(tmp_path)
+    # the second kidnap comes 8 s after the first re-localisation: it is re-localised too
+    again = "  - {kind: kidnap, at_s: 33, distance_m: 0.6, direction_deg: 60, turn_deg: -20}\n"
+    p, out = kidnapped(tmp_path, faults=KIDNAP + again, time_s=60)
     assert "re-localised in the same map" in p.stdout and "map lost" not in p.stdout
     rec = json.loads((out / "run.json").read_text())
     assert rec["faults"]["maps_lost"] == [] and rec["measures"]["maps_lost"] == 0
-    [r] = rec["faults"]["relocalisations"]
+    r, r2 = rec["faults"]["relocalisations"]
     assert r["accepted"] and 12.0 < r["started_s"] < 17.0 < r["t_s"] < r["started_s"] + 14.0
-    assert r["turned_deg"] >= 355.0
-    assert r["error_m"] < 0.1 and r["error_deg"] < 3.0  # judged against the truth
-    assert rec["measures"]["relocalised"] == 1 and rec["measures"]["violations"] == 0
+    assert r2["accepted"] and 33.0 < r2["started_s"] < 45.0
+    for x in (r, r2):
+        assert x["turned_deg"] >= 355.0
+        assert x["error_m"] < 0.1 and x["error_deg"] < 3.0  # judged against the truth
+    assert rec["measures"]["relocalised"] == 2 and rec["measures"]["violations"] == 0
     turning = [x for x in frames(out) if r["started_s"] < x["t_s"] < r["t_s"] - 0.5]
     assert turning and all(x["status"] == "scanning" for x in turning)
-    assert frames(out)[-1]["extra"]["relocalised"] == "1 of 1"  # the dashboard's Faults panel
-    assert moves_within_5_s(out, r["t_s"])
+    assert frames(out)[-1]["extra"]["relocalised"] == "2 of 2"  # the dashboard's Faults panel
+    assert moves_within_5_s(out, r["t_s"]) and moves_within_5_s(out, r2["t_s"])
 
 
 def test_a_kidnap_without_re_localisation_is_declared_a_lost_map_and_the_robot_moves_on(
