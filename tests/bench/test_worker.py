@@ -74,3 +74,17 @@ def test_local_pool_rows_equal_in_process_rows(tmp_path: Path) -> None:
     for j in jobs:
         assert _strip(rows[j.key]) == _strip(run_job(j))
     assert sum(r["status"] == "failed" for r in rows.values()) == 1
+
+
+def test_ten_thousand_contest_runs_fit_in_tens_of_megabytes(tmp_path: Path) -> None:
+    """The results file of a 10,000-run sweep of 480 s runs: one line per run, no per-tick data
+    (the coverage series is the only part that grows with the run: one value per 5 s)."""
+    from mazebot.bench.results import ResultsFile
+
+    (job,) = _jobs(tmp_path, ["random:2"], 12.0)
+    row = run_job(job)
+    row["coverage_series"] = [0.1234] * (int(480 / row["series_dt_s"]) + 1)  # a 480 s run's
+    results = ResultsFile(tmp_path / "results.jsonl")
+    results.append(row)
+    size = (tmp_path / "results.jsonl").stat().st_size
+    assert 10_000 * size < 30e6, size  # measured about 1.5 KB a row

@@ -8,10 +8,12 @@ Skips by name when Ray is not installed (`pip install 'mazebot[ray]'`).
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -25,14 +27,19 @@ SWEEP = ["--worlds", "random:4-5", "--strategies", "wander", "--mappers", "odom,
 
 
 @pytest.fixture(scope="module")
-def ray_head() -> Iterator[tuple[str, dict[str, str]]]:
+def head() -> Iterator[Any]:
     from mazebot.bench.ray_backend import LocalHead
 
     head = LocalHead(cpus=2)
     try:
-        yield head.address, head.env
+        yield head
     finally:
         head.close()
+
+
+@pytest.fixture(scope="module")
+def ray_head(head: Any) -> tuple[str, dict[str, str]]:
+    return head.address, head.env
 
 
 def test_ray_rows_equal_local_rows(tmp_path: Path, ray_head: tuple[str, dict[str, str]]) -> None:
@@ -49,3 +56,20 @@ def test_ray_rows_equal_local_rows(tmp_path: Path, ray_head: tuple[str, dict[str
     assert (tmp_path / "local" / "summary.md").read_text() == (
         tmp_path / "ray" / "summary.md"
     ).read_text()
+
+
+def test_a_head_of_our_own_runs_its_workers_at_the_drivers_priority(head: Any) -> None:
+    """Ray's default worker niceness (15) would lose every core to any other process."""
+    sid = os.getsid(head._proc.pid)
+    workers = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            stat = Path(f"/proc/{pid}/stat").read_text()
+        except OSError:
+            continue
+        name, rest = stat.split("(", 1)[1].rsplit(")", 1)
+        fields = rest.split()  # from field 3 of proc(5) on: session is 6, nice 19
+        if int(fields[3]) == sid and name.startswith(("ray::IDLE", "ray::run_job")):
+            workers.append((name, int(fields[16])))
+    assert workers, "the head has no worker processes"
+    assert all(nice == 0 for _, nice in workers), workers

@@ -4,21 +4,29 @@
 `--ray HOST:PORT` a given head, `--ray local` starts a private one-node cluster for the sweep.
 Ray is optional at runtime (`pip install 'mazebot[ray]'`); without it, or with an address that
 does not answer, `--ray` is one line and exit 2, before any run starts. Tasks run `run_job`
-with `NUMBA_NUM_THREADS=1`, so their rows equal the local pool's. The driver keeps at most a few
-tasks per cluster CPU in flight and writes each row as it arrives, exactly like the local pool.
+with one numba thread (`ray_task`), so their rows equal the local pool's; no job runtime
+environment, so Ray's prestarted workers take the first tasks at once (a runtime environment
+would have Ray start new workers for the sweep through its runtime-env agent). A head started
+here (`--ray local`, `LocalHead`) runs its workers at the driver's priority (Ray's default is
+nice 15: on a shared machine they would lose every core to any other process) and collects no
+metrics. The driver keeps at most a few tasks per cluster CPU in flight and writes each row as
+it arrives, exactly like the local pool.
 """
 
 from __future__ import annotations
 
+import json
 import socket
 from collections.abc import Iterator, Sequence
 from typing import Any
 
 from mazebot.bench.job import Job
-from mazebot.bench.worker import failed_row, run_job
+from mazebot.bench.ray_task import run_job_one_thread
+from mazebot.bench.worker import failed_row
 from mazebot.errors import ConfigError
 
-RUNTIME_ENV = {"env_vars": {"NUMBA_NUM_THREADS": "1"}}
+# a head of our own (`--ray local`, `LocalHead`): workers at the driver's priority, no metrics
+HEAD_SYSTEM_CONFIG = {"worker_niceness": 0, "enable_metrics_collection": False}
 
 
 def _check_reachable(address: str, timeout_s: float = 5.0) -> None:
@@ -46,10 +54,11 @@ class RayBackend:
             ) from None
         if address not in ("auto", "local"):
             _check_reachable(address)
-        kwargs: dict[str, Any] = {"runtime_env": RUNTIME_ENV, "log_to_driver": False,
-                                  "logging_level": "WARNING", "configure_logging": True}  # fmt: skip
+        kwargs: dict[str, Any] = {"log_to_driver": False, "logging_level": "WARNING",
+                                  "configure_logging": True}  # fmt: skip
         if address == "local":
-            kwargs.update(num_cpus=workers, include_dashboard=False)
+            kwargs.update(num_cpus=workers, include_dashboard=False,
+                          _system_config=HEAD_SYSTEM_CONFIG)  # fmt: skip
         try:
             ray.init(address=None if address == "local" else address, **kwargs)
         except Exception as err:
@@ -58,7 +67,7 @@ class RayBackend:
             ) from None
         self._ray = ray
         self.workers = max(1, int(ray.cluster_resources().get("CPU", 1)))
-        self._task = ray.remote(num_cpus=1, max_retries=3)(run_job)
+        self._task = ray.remote(num_cpus=1, max_retries=3)(run_job_one_thread)
 
     def run(
         self, jobs: Sequence[Job], keep: str = "none", keep_dir: str | None = None
@@ -111,7 +120,7 @@ class LocalHead:
             [ray_cli, "start", "--head", "--block", "--node-ip-address=127.0.0.1",
              f"--port={port}", f"--num-cpus={cpus}", "--include-dashboard=false",
              "--disable-usage-stats", "--object-store-memory=100000000",
-             f"--temp-dir={self.temp}"],
+             f"--temp-dir={self.temp}", f"--system-config={json.dumps(HEAD_SYSTEM_CONFIG)}"],
             env=self.env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
             start_new_session=True,
         )  # fmt: skip
