@@ -8,8 +8,9 @@ Each variant runs the same sweep (random mazes `--seeds` × `--pairs`) with `maz
 a subprocess into its own output directory, timed from start to exit (worker start-up and the
 report included; `--worst 0`). `ray2` joins a private 2-CPU Ray head started beforehand
 (`mazebot.bench.ray_backend.LocalHead`; its start-up is reported apart). Prints runs per hour
-of each variant, the CPU time its runs got (as average cores), the speed-ups, the load average
-around each, and whether the rows (without their timing fields) are identical across them.
+of each variant, the CPU time its runs got (as average cores), for Ray the CPU of the head's
+processes (its daemons and workers, the runs included, start-up excluded), the speed-ups, the
+load average around each, and whether the rows (without their timing fields) are identical.
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ def run_variant(a: argparse.Namespace, variant: str, out: Path) -> dict[str, flo
         env = head.env if head else dict(os.environ)
         extra = ["--ray", head.address] if head else ["--jobs", variant.removeprefix("local")]
         load0 = os.getloadavg()[0]
+        head_cpu0 = head.cpu_s() if head else 0.0
         t0 = time.perf_counter()
         for pair in a.pairs.split(","):
             p = subprocess.run([*MAZEBOT, *sweep_args(a, pair), *extra, "--out", str(out)],
@@ -49,7 +51,8 @@ def run_variant(a: argparse.Namespace, variant: str, out: Path) -> dict[str, flo
                 raise SystemExit(f"{variant} {pair}: {p.stderr.strip()}")
         wall = time.perf_counter() - t0
         return {"wall_s": wall, "load_before": load0, "load_after": os.getloadavg()[0],
-                "head_startup_s": head.startup_s if head else 0.0}  # fmt: skip
+                "head_startup_s": head.startup_s if head else 0.0,
+                "head_cpu_s": head.cpu_s() - head_cpu0 if head else 0.0}  # fmt: skip
     finally:
         if head:
             head.close()
@@ -76,7 +79,9 @@ def main() -> None:
               f"{3600 * len(rows[v]) / r['wall_s']:.0f} runs/hour "
               f"(load {r['load_before']:.1f} -> {r['load_after']:.1f}"
               + (f", head start-up {r['head_startup_s']:.1f} s" if r["head_startup_s"] else "")
-              + f"); runs' CPU {cpu:.0f} s = {cpu / r['wall_s']:.2f} cores on average",
+              + f"); runs' CPU {cpu:.0f} s = {cpu / r['wall_s']:.2f} cores on average"
+              + (f"; Ray's processes {r['head_cpu_s']:.0f} s CPU in all, runs included"
+                 if r["head_cpu_s"] else ""),
               flush=True)  # fmt: skip
     names = list(results)
     base = names[0]

@@ -138,6 +138,22 @@ class LocalHead:
                 time.sleep(0.5)
         self.startup_s = time.monotonic() - t0
 
+    def cpu_s(self) -> float:
+        """CPU time (user + system, s) the head's processes (GCS, raylet, agents, workers) have
+        used so far, with that of their children that ended (workers of finished jobs)."""
+        import os
+        from pathlib import Path
+
+        sid, tick, total = os.getsid(self._proc.pid), os.sysconf("SC_CLK_TCK"), 0.0
+        for pid in filter(str.isdigit, os.listdir("/proc")):
+            try:
+                fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[3]) == sid:  # from proc(5)'s 3rd field: session, utime … cstime
+                total += sum(int(f) for f in fields[11:15]) / tick
+        return total
+
     def close(self) -> None:
         import contextlib
         import os
