@@ -8,7 +8,6 @@ Skips by name when Ray is not installed (`pip install 'mazebot[ray]'`).
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -58,18 +57,21 @@ def test_ray_rows_equal_local_rows(tmp_path: Path, ray_head: tuple[str, dict[str
     ).read_text()
 
 
+PROBE = """
+import os, ray
+ray.init(address=os.environ["PROBE_ADDRESS"], log_to_driver=False, logging_level="ERROR")
+
+@ray.remote(num_cpus=1)
+def probe():
+    return os.nice(0)
+
+print(sorted(ray.get([probe.remote() for _ in range(4)])))
+"""
+
+
 def test_a_head_of_our_own_runs_its_workers_at_the_drivers_priority(head: Any) -> None:
     """Ray's default worker niceness (15) would lose every core to any other process."""
-    sid = os.getsid(head._proc.pid)
-    workers = []
-    for pid in filter(str.isdigit, os.listdir("/proc")):
-        try:
-            stat = Path(f"/proc/{pid}/stat").read_text()
-        except OSError:
-            continue
-        name, rest = stat.split("(", 1)[1].rsplit(")", 1)
-        fields = rest.split()  # from field 3 of proc(5) on: session is 6, nice 19
-        if int(fields[3]) == sid and name.startswith(("ray::IDLE", "ray::run_job")):
-            workers.append((name, int(fields[16])))
-    assert workers, "the head has no worker processes"
-    assert all(nice == 0 for _, nice in workers), workers
+    p = subprocess.run([sys.executable, "-c", PROBE], env={**head.env, "PROBE_ADDRESS": head.address},
+                       capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip().splitlines()[-1] == "[0, 0, 0, 0]", p.stdout
