@@ -31,9 +31,9 @@ the twist to send and why. Guarantees, in priority order:
    (``limited``).
 7. ``blocked`` — motion whose stopping distance (``horizon_ticks`` at the commanded speed plus
    braking to a stop) along the commanded arc would bring the edge within
-   ``contact_margin_m`` of an obstacle sure at that range (the current scan, the contacts and
-   scan returns of the last ``contact_memory_s``; older returns and the map drift by
-   centimetres),
+   ``contact_margin_m`` of a remembered obstacle (the current scan, the occupied map cells, the
+   contacts and scan returns of the last ``contact_memory_s``; see docs/benchmarks.md for what
+   a shorter memory here trades: fewer false blocks from drift, more bumps),
    and nearer than it is now (by 5 mm), is refused; turning in place is allowed (the disc sweeps nothing).
    The contacts are where a bumper closed (`mazebot.obstacle_memory`). Forward motion blocked
    names the bumper that would close (``blocked_bumper`` in the telemetry: left for a tight
@@ -133,11 +133,9 @@ class Governor:
     def _solid_along(
         self, obs: Observation, grid: OccupancyGrid, v: float, curv: float, t_s: float
     ) -> tuple[float, float]:
-        """(along, here): the edge's least distance to a remembered obstacle that is sure at
-        this range (the current scan, the contacts and scan returns of the last
-        ``contact_memory_s``: older returns and the map carry centimetres of drift, a contact
-        spread over a bumper's span is partly where nothing is) over the stopping distance of
-        speed `v`, and where it stands."""
+        """(along, here): the edge's least distance to a remembered obstacle (the current scan,
+        the occupied map cells, the contacts and scan returns of the last
+        ``contact_memory_s``) over the stopping distance of speed `v`, and where it stands."""
         c = self.config
         stop = c.safety.horizon_ticks * abs(v) * c.sim.dt_s
         stop += v * v / (2.0 * c.robot.accel_linear_mps2)
@@ -148,7 +146,7 @@ class Governor:
                 obs, grid, length, curv, t_s, stop + c.safety.contact_margin_m,
                 c.safety.contact_memory_s,
             )  # fmt: skip
-            out.append(min(d.scan_m, d.memory_m, d.contacts_m) - r)
+            out.append(min(d.scan_m, d.memory_m, d.contacts_m, d.map_occupied_m) - r)
         return out[0], out[1]
 
     def _braking_m(self, v0: float) -> float:

@@ -35,7 +35,7 @@ class SafetyConfig(BaseModel):
         description="no motion that would bring the edge this near a remembered obstacle, m",
     )
     contact_memory_s: float = Field(
-        2.0,
+        30.0,
         ge=0,
         description="contacts and scan returns this recent (and the scan) block motion, s",
     )
