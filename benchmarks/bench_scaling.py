@@ -9,8 +9,8 @@ a subprocess into its own output directory, timed from start to exit (worker sta
 report included; `--worst 0`). `ray2` joins a private 2-CPU Ray head started beforehand
 (`mazebot.bench.ray_backend.LocalHead`; its start-up is reported apart). Prints runs per hour
 of each variant, the CPU time its runs got (as average cores), for Ray the CPU of the head's
-processes (its daemons and workers, the runs included, start-up excluded), the speed-ups, the
-load average around each, and whether the rows (without their timing fields) are identical.
+daemons and idle workers during the sweep (`LocalHead.cpu_s`), the speed-ups, the load
+average around each, and whether the rows (without their timing fields) are identical.
 """
 
 from __future__ import annotations
@@ -80,7 +80,7 @@ def main() -> None:
               f"(load {r['load_before']:.1f} -> {r['load_after']:.1f}"
               + (f", head start-up {r['head_startup_s']:.1f} s" if r["head_startup_s"] else "")
               + f"); runs' CPU {cpu:.0f} s = {cpu / r['wall_s']:.2f} cores on average"
-              + (f"; Ray's processes {r['head_cpu_s']:.0f} s CPU in all, runs included"
+              + (f"; Ray's daemons and idle workers {r['head_cpu_s']:.1f} s CPU"
                  if r["head_cpu_s"] else ""),
               flush=True)  # fmt: skip
     names = list(results)

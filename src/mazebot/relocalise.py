@@ -200,7 +200,7 @@ class Relocaliser:
         block = precompute(field, 2)[1]
         half = int(math.ceil(self.config.reloc_window_m / res / 2.0)) * 2
         yaws = self._lost_at.yaw_rad + np.arange(-math.pi, math.pi, COARSE_YAW_RAD)
-        vol = _volume(
+        vol = bound_volume(
             block, grid.origin_x_m, grid.origin_y_m, res, self._lost_at.x_m, self._lost_at.y_m,
             qx, qy, half, 2, yaws,
         )  # fmt: skip
@@ -258,7 +258,7 @@ def _contradicting(
 
 
 @numba.njit(cache=True)
-def _volume(
+def bound_volume(
     block, origin_x, origin_y, res, cx, cy, qx, qy, half, step, yaws
 ):  # pragma: no cover - numba
     """Mean field bound for every (yaw, x block, y block): offsets −half … +half cells from

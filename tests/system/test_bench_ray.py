@@ -75,3 +75,14 @@ def test_a_head_of_our_own_runs_its_workers_at_the_drivers_priority(head: Any) -
                        capture_output=True, text=True, timeout=120)  # fmt: skip
     assert p.returncode == 0, p.stderr
     assert p.stdout.strip().splitlines()[-1] == "[0, 0, 0, 0]", p.stdout
+
+
+def test_ray_local_starts_a_private_cluster_with_the_same_rows(tmp_path: Path) -> None:
+    small = ["--worlds", "random:4", "--strategies", "wander", "--mappers", "odom", "--time", "5",
+             "--worst", "0", "--quiet"]  # fmt: skip
+    for name, backend in (("local", ["--jobs", "1"]), ("ray", ["--ray", "local"])):
+        p = subprocess.run([*MAZEBOT, "bench", *small, *backend, "--out", name], cwd=tmp_path,
+                           capture_output=True, text=True, timeout=300)  # fmt: skip
+        assert p.returncode == 0, p.stderr
+    a, b = rows(tmp_path / "local" / "results.jsonl"), rows(tmp_path / "ray" / "results.jsonl")
+    assert len(a) == 1 and a == b

@@ -139,8 +139,9 @@ class LocalHead:
         self.startup_s = time.monotonic() - t0
 
     def cpu_s(self) -> float:
-        """CPU time (user + system, s) the head's processes (GCS, raylet, agents, workers) have
-        used so far, with that of their children that ended (workers of finished jobs)."""
+        """CPU time (user + system, s) used so far by the head's live processes (GCS, raylet,
+        agents, idle workers) and the children they reaped; the workers of a finished job are
+        not reaped by them and not counted (their runs' CPU is in the rows' `cpu_s`)."""
         import os
         from pathlib import Path
 

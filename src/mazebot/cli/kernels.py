@@ -31,11 +31,11 @@ def _representatives() -> list[Any]:
     from mazebot.explore.dijkstra import dijkstra
     from mazebot.explore.nbv_plan import view_gains
     from mazebot.obstacle_memory import grid_nearest_along
-    from mazebot.relocalise import _volume
+    from mazebot.relocalise import bound_volume
     from mazebot.sim.physics import advance
     from mazebot.slam.matcher import match_all
 
-    return [advance, match_all, dijkstra, view_gains, first_view, grid_nearest_along, _volume]
+    return [advance, match_all, dijkstra, view_gains, first_view, grid_nearest_along, bound_volume]
 
 
 def kernels_cold() -> bool:

@@ -1,0 +1,38 @@
+"""The core's modules use one another only through public names (issue 10): no module imports
+`_private` names from another mazebot module, nor reaches into another object's `_private`
+attributes by the module's name (import-linter, run by `make lint`, checks the layers)."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+SRC = Path(__file__).parents[1] / "src" / "mazebot"
+
+
+def _private_imports(tree: ast.AST) -> list[str]:
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("mazebot"):
+            found += [f"{node.module}.{a.name}" for a in node.names if _private(a.name)]
+        elif isinstance(node, ast.Import):
+            found += [a.name for a in node.names if any(_private(p) for p in a.name.split("."))]
+    return found
+
+
+def _private(name: str) -> bool:
+    return name.startswith("_") and not name.startswith("__")
+
+
+def test_no_module_imports_another_modules_private_names() -> None:
+    offenders = {}
+    for path in sorted(SRC.rglob("*.py")):
+        names = _private_imports(ast.parse(path.read_text(), str(path)))
+        if names:
+            offenders[str(path.relative_to(SRC))] = names
+    assert offenders == {}
+
+
+def test_the_check_sees_a_private_import() -> None:
+    tree = ast.parse("from mazebot.slam.filter import _compose\nfrom mazebot.msgs import Pose2D\n")
+    assert _private_imports(tree) == ["mazebot.slam.filter._compose"]
