@@ -36,3 +36,18 @@ def test_no_module_imports_another_modules_private_names() -> None:
 def test_the_check_sees_a_private_import() -> None:
     tree = ast.parse("from mazebot.slam.filter import _compose\nfrom mazebot.msgs import Pose2D\n")
     assert _private_imports(tree) == ["mazebot.slam.filter._compose"]
+
+
+def test_angles_are_wrapped_in_one_place() -> None:
+    """`mazebot.angles` is the one home of angle wrapping (issue 10): no module writes the
+    `(a + π) % 2π − π` expression again."""
+    import re
+
+    pattern = re.compile(r"\+ (np|math)\.pi\) % \(?2(\.0)? \* (np|math)\.pi")
+    again = [
+        str(p.relative_to(SRC))
+        for p in sorted(SRC.rglob("*.py"))
+        if p.name != "angles.py" and pattern.search(p.read_text())
+    ]
+    assert again == []
+    assert pattern.search("(a - b + np.pi) % (2 * np.pi) - np.pi")

@@ -27,7 +27,7 @@ import numba
 import numpy as np
 
 from mazebot.mapping.grid import OccupancyGrid
-from mazebot.msgs import LaserScan, Pose2D
+from mazebot.msgs import LaserScan, Pose2D, wrap_angle
 from mazebot.scan_memory import CHUNK, T_MAX, X0, X1, Y0, Y1, ScanMemory
 from mazebot.seen_memory import SeenMemory
 
@@ -111,7 +111,7 @@ class ContactLayer:
         b = self.array()
         dx, dy = b[:, 0] - pose.x_m, b[:, 1] - pose.y_m
         d = np.hypot(dx, dy)
-        rel = (np.arctan2(dy, dx) - pose.yaw_rad + np.pi) % (2 * np.pi) - np.pi
+        rel = wrap_angle(np.arctan2(dy, dx) - pose.yaw_rad)
         i = np.round((rel - scan.angle_min) / scan.angle_increment)
         inside = (i >= 0) & (i < len(scan.ranges))
         r = np.full(len(b), np.nan)

@@ -220,7 +220,7 @@ class Relocaliser:
             peak = (float(xs[k]), float(ys[k]), float(yaws[j[k]]))
             peaks.append(peak)
             near = np.hypot(xs - peak[0], ys - peak[1]) <= DISTINCT_M
-            turn = np.abs((yaws[j] - peak[2] + math.pi) % (2 * math.pi) - math.pi)
+            turn = np.abs(wrap_angle(yaws[j] - peak[2]))
             left[near & (turn <= DISTINCT_RAD)] = -1.0
         return peaks
 
