@@ -59,7 +59,7 @@ class RecoveryConfig(BaseModel):
         0.08, gt=0, description="width of the likelihood field the scans are scored on, m"
     )
     reloc_min_score: float = Field(
-        0.55, gt=0, le=1, description="mean field value at the best pose needed to accept it"
+        0.4, gt=0, le=1, description="mean field value at the best pose needed to accept it"
     )
     reloc_max_ambiguity: float = Field(
         0.85,
