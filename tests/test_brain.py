@@ -69,3 +69,10 @@ def test_a_blocked_motion_reaches_the_strategy_as_the_bumper_that_would_close() 
     # the press; released; then, from the tick after the first block, the governor's word
     press, free = (False, True, False), (False, False, False)
     assert pushy.seen == [press, free, press, press]
+
+
+@pytest.mark.parametrize(("strategy", "blocking"), [("grid", False), ("nbv", True), ("wall", True)])
+def test_only_a_strategy_that_navigates_by_its_bumpers_runs_without_the_blocked_rule(
+    strategy: str, blocking: bool
+) -> None:
+    assert Brain(CFG, strategy, "odom", seed=1).governor.blocking is blocking

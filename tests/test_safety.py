@@ -257,3 +257,20 @@ def test_a_wall_seen_moments_ago_beside_the_view_blocks_an_arc_into_it():
     t = CFG.safety.contact_memory_s + 0.5
     out = g.step(obs(t), grid, Twist(0.09, 3.0), t)
     assert out.state != "blocked"
+
+
+def test_without_blocking_a_remembered_contact_only_slows_the_robot():
+    """`blocking=False` (a strategy that navigates by its bumpers: `grid`) drives on at the
+    near speed where the blocking governor refuses."""
+    grid = free_grid()
+    r = np.full(CFG.laser.beams, 3.0)
+    r[200:440] = np.nan
+    states = {}
+    for blocking in (True, False):
+        g = Governor(governor_sections(CFG), blocking=blocking)
+        first = obs(0.0, scan=make_scan(0.0, ranges=r), bumpers=(False, True, False))
+        g.step(first, grid, FAST, 0.0)
+        out = g.step(obs(0.1, scan=make_scan(0.1, ranges=r)), grid, Twist(0.05, 0.0), 0.1)
+        states[blocking] = (out.state, out.twist.linear_x)
+    assert states[True] == ("blocked", 0.0)
+    assert states[False][0] != "blocked" and states[False][1] == 0.05

@@ -93,7 +93,10 @@ class Brain:
         self.strategy = (
             make_strategy(strategy, config, streams.strategy) if strategy is not None else None
         )
-        self.governor = Governor(governor_sections(config))
+        self.governor = Governor(
+            governor_sections(config),
+            blocking=not getattr(self.strategy, "navigates_by_bumpers", False),
+        )
         rc, rob = config.recovery, config.robot
         self.repair = OdometryRepair(
             rob.max_linear_mps, rob.max_angular_radps, rc.odom_slack_m,

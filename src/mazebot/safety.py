@@ -39,7 +39,10 @@ the twist to send and why. Guarantees, in priority order:
    names the bumper that would close (``blocked_bumper`` in the telemetry: left for a tight
    left arc, right for a tight right one, else centre); the Brain shows it pressed to the
    strategy on the next tick, so that a strategy's own bump handling (back off, turn, remember
-   the contact) runs a few centimetres before the contact instead of at it.
+   the contact) runs a few centimetres before the contact instead of at it. A strategy that
+   navigates by its bumpers (``navigates_by_bumpers``: ``grid``, the report's algorithm) runs
+   without this rule, so that it stays the report's: with it, ``grid`` met the fake presses
+   in corners over and over (random mazes 1–2, ``odom``: coverage 0.92/0.91 → 0.61/0.70).
 
 The limits commanded sit ``speed_margin_frac`` under the rule's. No clock, no I/O.
 """
@@ -87,8 +90,11 @@ class GovernorOutput:
 class Governor:
     """Filters the desired twist each tick; see the module docstring for the rules."""
 
-    def __init__(self, config: GovernorSections) -> None:
+    def __init__(self, config: GovernorSections, *, blocking: bool = True) -> None:
+        """`blocking=False` turns rule 7 (``blocked``) off: for a strategy that navigates by
+        its bumpers (``grid``, the report's algorithm), which the rule would otherwise change."""
         self.config = config
+        self.blocking = blocking
         self.reset()
 
     def reset(self) -> None:
@@ -257,7 +263,7 @@ class Governor:
         v = max(-cap, min(cap, v))
         # never drive into a remembered obstacle: motion whose stopping distance would bring
         # the edge within contact_margin_m of one, and nearer than now, is refused
-        if v != 0.0 and min(d_scan, d_map, d_mem) < sc.contact_margin_m + look:
+        if self.blocking and v != 0.0 and min(d_scan, d_map, d_mem) < sc.contact_margin_m + look:
             along, here = self._solid_along(obs, grid, v, curv, t_s)
             if along < sc.contact_margin_m and along < here - BLOCK_TOLERANCE_M:
                 # the side it would touch, for the strategy's bump handling (`blocked_bumper`)

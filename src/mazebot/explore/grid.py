@@ -37,6 +37,8 @@ from mazebot.sections import ContestConfig
 
 class GridExplorer:
     name: ClassVar[str] = "grid"
+    # the report's algorithm finds its way by its bumpers: the governor's `blocked` rule is off
+    navigates_by_bumpers: ClassVar[bool] = True
 
     def __init__(
         self, config: GridConfig, contest: ContestConfig, rng: np.random.Generator
