@@ -112,8 +112,17 @@ def save_shot(page: Any, name: str) -> Path:
 
 def test_live_page_follows_a_simulated_run(browser_page: Any, tmp_path: Path) -> None:
     page = browser_page
+    from mazebot.config import MazebotConfig, with_overrides
+
+    # the governor now stops the robot short of the box (it never drives into what it has
+    # seen), so the bumper the page must light is a stuck one, 6-8 s in
+    faults = tmp_path / "faults.yaml"
+    faults.write_text(
+        "version: 1\nfaults:\n  - {kind: stuck_bumper, at_s: 6, duration_s: 2, bumper: center}\n"
+    )
+    cfg = with_overrides(MazebotConfig(), {"faults.file": str(faults)})
     world = world_from_dict(BUMP_WORLD, "bump-test")
-    spec = RunSpec(world, strategy="wander", mapper="odom", seed=1, time_s=20.0)
+    spec = RunSpec(world, cfg, "wander", "odom", seed=1, time_s=20.0)
     live = LiveServer("127.0.0.1", 0).start()
     recorder = TelemetryRecorder(tmp_path / "run")
     result: list[RunResult] = []
@@ -136,10 +145,10 @@ def test_live_page_follows_a_simulated_run(browser_page: Any, tmp_path: Path) ->
         assert moved_m > 0.1 and moved_px > 5  # the robot marker moves on the canvas
         canvas = page.locator("#map")
         assert canvas.get_attribute("data-robot-px") is not None
-        # the bump: the run reaches the box about 10 s in
+        # the stuck bumper, 6 s in: the "any" cell and the centre one light
         page.wait_for_function("() => window.__lit.any > 0", timeout=30000)
         lit = page.evaluate("() => window.__lit")
-        assert lit["left"] + lit["center"] + lit["right"] > 0  # and the side that was hit
+        assert lit["center"] > 0 and lit["left"] == 0  # and the side that was pressed
         px = page.evaluate(MAP_PIXELS)
         assert px["free"] > 2000 and px["occ"] > 20  # the map is drawn
         assert page.evaluate("() => window.__mazebot.mapDrawnVersion") is not None
@@ -147,7 +156,7 @@ def test_live_page_follows_a_simulated_run(browser_page: Any, tmp_path: Path) ->
         assert page.inner_text("#coverage").endswith("%")
         save_shot(page, "dashboard_live.png")
         run.join(60)
-        assert result and result[0].measures["collisions"] >= 1
+        assert result and result[0].measures["faults_injected"] >= 1
         live.close()  # what `mazebot run` does at the end: the page hears "end"
         page.wait_for_function("() => window.__mazebot.ended === true", timeout=10000)
         assert page.errors == []  # type: ignore[attr-defined]
