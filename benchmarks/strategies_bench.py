@@ -116,6 +116,8 @@ def main() -> None:
     ap.add_argument("--kinds", default="", help="generator classes, e.g. spiral,dense,corridors")
     ap.add_argument("--kind-seeds", default="1-20", help="seeds per generator class")
     ap.add_argument("--time", type=float, default=480.0, help="robot time per run, s")
+    ap.add_argument("--report", action="store_true",
+                    help="run nothing: the table of the rows OUT holds (a sweep cut short)")  # fmt: skip
     ap.add_argument("--interleave", action="store_true",
                     help="worlds round-robin over the classes (a cut-short sweep covers all)")  # fmt: skip
     ap.add_argument("--jobs", type=int, default=2, help="worker processes")
@@ -133,13 +135,15 @@ def main() -> None:
     jobs = build_suite(data, "strategies_bench", Path.cwd(), MazebotConfig()).jobs()
     a.out.mkdir(parents=True, exist_ok=True)
     suite_file = a.out / "strategies.yaml"
-    atomic_write_text(suite_file, yaml.safe_dump(data, sort_keys=False))
+    if not a.report:
+        atomic_write_text(suite_file, yaml.safe_dump(data, sort_keys=False))
     t0 = time.perf_counter()
     cmd = [sys.executable, "-m", "mazebot", "bench", str(suite_file), "--out", str(a.out),
            "--jobs", str(a.jobs), "--worst", "4", "--quiet"]  # fmt: skip
-    p = subprocess.run(cmd, env={**os.environ, "NUMBA_NUM_THREADS": "1"}, check=False)
-    if p.returncode != 0:
-        raise SystemExit(p.returncode)
+    if not a.report:
+        p = subprocess.run(cmd, env={**os.environ, "NUMBA_NUM_THREADS": "1"}, check=False)
+        if p.returncode != 0:
+            raise SystemExit(p.returncode)
     wall = time.perf_counter() - t0
     rows = [table_row(r) for r in ordered(jobs, ResultsFile(a.out / RESULTS_NAME).load())]
     ok = [r for r in rows if r.get("status") == "ok"]
