@@ -95,7 +95,7 @@ class Brain:
         )
         self.governor = Governor(
             governor_sections(config),
-            blocking=not getattr(self.strategy, "navigates_by_bumpers", False),
+            blocking=not getattr(self.strategy, "navigates_by_bumpers", False),  # see Strategy
         )
         rc, rob = config.recovery, config.robot
         self.repair = OdometryRepair(

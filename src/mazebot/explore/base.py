@@ -30,6 +30,10 @@ class StrategyOutput:
 
 
 class Strategy(Protocol):
+    """A strategy may also set ``navigates_by_bumpers: ClassVar[bool] = True`` (only ``grid``,
+    the report's algorithm, does): the Brain then runs the governor without its ``blocked``
+    rule, which would change how such a strategy finds its way. Absent means False."""
+
     name: ClassVar[str]
 
     def reset(self, rng: np.random.Generator) -> None:
