@@ -128,3 +128,36 @@ def test_agreeing_scans_between_doubtful_ones_do_not_end_the_doubt() -> None:
     # mapped free space
     for t in np.arange(1.0, 1.0 + 2 * RC.trust_lost_s, 0.1):
         assert trust.update(float(t), wall_scan(float(t), 1.6), Pose2D(), grid).state == "doubt"
+
+
+def half_fitting_view() -> tuple[OccupancyGrid, np.ndarray]:
+    """A kidnap to a place whose view half fits the map: the map is free up to a wall along
+    x = 2 m and unknown beyond; the scan's first 10 % of judged beams end on mapped free space
+    (a wall at 1.4 m), the next 30 % run through the mapped wall to end beyond it (3 m), the
+    rest end on the mapped wall."""
+    res, n = 0.05, 120
+    data = np.full((n, n), UNKNOWN, dtype=np.int8)
+    xs = -3.0 + (np.arange(n) + 0.5) * res
+    data[:, xs < 2.0] = FREE
+    data[:, (xs > 2.0) & (xs < 2.1)] = OCCUPIED
+    c = CFG.laser
+    a = c.angle_min_rad + c.angle_increment_rad * np.arange(c.beams)
+    x_end = np.full(c.beams, 2.02)
+    x_end[: c.beams // 10] = 1.4
+    x_end[c.beams // 10 : 4 * c.beams // 10] = 3.0
+    return OccupancyGrid(res, -3.0, -3.0, data), (x_end - MOUNT) / np.cos(a)
+
+
+def test_few_returns_on_free_space_with_many_seen_through_walls_make_the_pose_suspect() -> None:
+    grid, ranges = half_fitting_view()
+    scan = scan_from_config(CFG.laser, 0.0, ranges)
+    v = judge_scan(scan, Pose2D(), MOUNT, grid, RC)
+    # on free space alone it would never be suspect; with the returns seen through walls it is
+    assert RC.trust_suspect_mixed_on_free <= v.on_free_share < RC.trust_suspect_frac
+    assert v.doubt_share >= RC.trust_suspect_mixed_frac
+    trust = MapTrust(RC, MOUNT)
+    assert trust.update(0.0, scan, Pose2D(), grid).state == "suspect"
+    rep = trust.update(RC.trust_lost_s, scan_from_config(CFG.laser, 2.0, ranges), Pose2D(), grid)
+    assert rep.state == "lost" and "seen through walls" in rep.reason
+    # a scan that fits the map clears it
+    assert trust.update(2.1, wall_scan(2.1, 2.02), Pose2D(), grid).state == "doubt"

@@ -111,12 +111,6 @@ def moves_within_5_s(out: Path, after_s: float) -> bool:
     return bool(moving) and moving[0] - after_s <= 5.0
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known regression (third session): with the live mapper's box_steps (slam.live) the "
-    "second kidnap (33 s) goes unnoticed and the pose stays 0.3 m off; box_steps off fixes it "
-    "but costs ATE 0.026 -> 0.066 m over random 1-20, so it stays on until the doubt is fixed",
-)
 def test_a_kidnapped_robot_re_localises_in_its_map_and_moves_on(tmp_path: Path) -> None:
     # the second kidnap comes 8 s after the first re-localisation: it is re-localised too
     again = "  - {kind: kidnap, at_s: 33, distance_m: 0.6, direction_deg: 60, turn_deg: -20}\n"

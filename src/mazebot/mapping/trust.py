@@ -19,10 +19,15 @@ Two verdicts on two strengths of evidence:
   ≥ `trust_doubt_frac` of its judged returns. It lasts `trust_doubt_hold_s` after the last such
   scan and ends only so: a kidnap along a corridor gives scans that mostly fit the map (walls
   alike 0.5 m further on) between the doubtful ones, so "a scan agreed" is no evidence.
-- *suspect* → *lost* (expensive: re-localise or a new map, `mazebot.brain`): unchanged and on
-  the stronger evidence only — a scan with at least `trust_min_returns` returns on mapped cells
-  and an *on free* share ≥ `trust_suspect_frac` makes the pose *suspect*; suspect for
-  `trust_lost_s` of robot time: *lost*. The first scan under half that share clears it.
+- *suspect* → *lost* (expensive: re-localise or a new map, `mazebot.brain`): on the stronger
+  evidence — a scan with at least `trust_min_returns` returns on mapped cells and an *on free*
+  share ≥ `trust_suspect_frac`, or mixed evidence: an *on free* share ≥
+  `trust_suspect_mixed_on_free` with returns of either kind ≥ `trust_suspect_mixed_frac` (a
+  kidnap to a place whose view half fits the map: random maze 2's second kidnap gave 10–20 %
+  on free, 31–42 % either way for 6 s; fault-free runs stay under 7 % either way), makes the
+  pose *suspect*; suspect for `trust_lost_s` of robot time: *lost*. The first scan under half
+  both thresholds clears it. Walls seen through alone never make it suspect (fault-free maps
+  are fat at wall ends).
 
 Pure: time arrives with each call.
 """
@@ -183,6 +188,18 @@ def _crosses_wall(
     return False
 
 
+def _suspicious(v: ScanVerdict, c: RecoveryConfig, scale: float) -> bool:
+    """Is the scan evidence for *suspect* at `scale` × the thresholds (0.5: not yet cleared)?
+    Returns on mapped free space alone, or fewer of them with returns seen through walls."""
+    on_free = v.on_free_share
+    if on_free >= scale * c.trust_suspect_frac:
+        return True
+    return (
+        on_free >= scale * c.trust_suspect_mixed_on_free
+        and v.doubt_share >= scale * c.trust_suspect_mixed_frac
+    )
+
+
 class MapTrust:
     def __init__(self, config: RecoveryConfig, mount_x_m: float) -> None:
         self.config = config
@@ -205,10 +222,10 @@ class MapTrust:
             v = judge_scan(scan, pose, self.mount_x_m, grid, c)
             if v.judged >= c.trust_min_returns:
                 frac = v.on_free_share
-                if frac >= c.trust_suspect_frac:
+                if _suspicious(v, c, 1.0):
                     if self._suspect_since is None:
                         self._suspect_since = t_s
-                elif frac < 0.5 * c.trust_suspect_frac:
+                elif not _suspicious(v, c, 0.5):
                     self._suspect_since = None
             if v.judged_any:
                 dfrac = v.doubt_share
@@ -216,6 +233,8 @@ class MapTrust:
         if self._suspect_since is not None:
             age = t_s - self._suspect_since
             pct = f"{100 * (frac or 0.0):.0f} % of the returns fall on mapped free space"
+            if dfrac is not None and dfrac > (frac or 0.0):
+                pct += f" ({100 * dfrac:.0f} % with those seen through walls)"
             if age >= c.trust_lost_s - 1e-9:
                 reason = f"{pct} for {age:.1f} s: the map is lost"
                 self.report = TrustReport("lost", frac, reason, dfrac)
