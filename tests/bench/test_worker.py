@@ -36,6 +36,10 @@ def test_a_row_holds_the_runs_measures_and_no_per_tick_data(tmp_path: Path) -> N
     assert row["coverage_series"][-1] <= row["coverage"] + 1e-4
     assert row["bound_t95_s"] > 0 and row["done_below_099"] is False
     assert row["t95_over_bound"] is None  # t95 not reached in 12 s
+    # the rule (0.1 m/s near walls) can only lengthen the bound; the route's rule speed lies
+    # between the rule's two caps
+    assert row["rule_bound_t95_s"] >= row["bound_t95_s"] and row["t95_over_rule_bound"] is None
+    assert 0.10 <= row["rule_route_speed_mps"] <= 0.25
     assert 0.0 < row["mean_speed_mps"] <= 0.25 and 0.0 <= row["fast_share"] <= 1.0
     assert 0.0 < row["step_mean_ms"] <= row["step_max_ms"] and row["cpu_s"] > 0
     assert _strip(run_job(job)) == _strip(row)  # identical job, identical row

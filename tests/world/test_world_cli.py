@@ -100,6 +100,10 @@ def test_bound_of_a_spiral_maze(tmp_path: Path) -> None:
     assert m is not None, r.stdout
     t95, t99, t100 = map(float, m.groups())
     assert 0 < t95 <= t99 <= t100 < 120
+    # at the rule's speed (0.1 m/s near walls: most of a spiral) it takes longer, at most 2.5×
+    rule = re.search(r"at the rule's speed .*: t95 ([\d.]+) s", r.stdout)
+    assert rule is not None, r.stdout
+    assert t95 < float(rule.group(1)) <= 2.5 * t95 + 0.1
     slow = run("bound", "s.yaml", "--speed", "0.125", cwd=tmp_path)
     assert f"t95 {2 * t95:.1f}"[:-1] in slow.stdout  # half the speed, twice the time
 

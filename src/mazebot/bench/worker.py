@@ -68,17 +68,37 @@ def _coverage_series(series: list[dict[str, float]]) -> list[float]:
 
 def bound_stats(result: RunResult, truth: GroundTruth | None) -> dict[str, Any]:
     """The physical lower bound on t95 at the contest's top speed (`mazebot bound`), t95 over
-    it, and whether the strategy said "done" before 0.99 coverage."""
+    it, and whether the strategy said "done" before 0.99 coverage; beside them what the speed
+    rule itself allows (`mazebot.eval.rule_speed`): the bound at the rule's speed, t95 over it,
+    and the mean speed of the route driven had it been driven at the rule's cap throughout."""
     from mazebot.eval.explorable import lower_bound
+    from mazebot.eval.rule_speed import rule_lower_bound, rule_route_speed_mps
+    from mazebot.world.model import distance_to_obstacles
 
     m = result.measures
-    bound = lower_bound(truth.analysis, result.spec.config.contest.max_speed_mps) if truth else None
-    b = bound.t95_s if bound is not None else None
+    cfg = result.spec.config
+    con, r = cfg.contest, cfg.robot.radius_m
     t95 = m.get("t95_s")
+    if truth is None:
+        return {"bound_t95_s": None, "t95_over_bound": None,
+                "done_below_099": result.end_reason == "done" and m["coverage"] < 0.99,
+                "rule_bound_t95_s": None, "t95_over_rule_bound": None,
+                "rule_route_speed_mps": None}  # fmt: skip
+    b = lower_bound(truth.analysis, con.max_speed_mps).t95_s
+    caps = (con.near_distance_m, con.near_speed_mps, con.max_speed_mps)
+    rb = rule_lower_bound(truth.analysis, truth.sd, truth.res, r, *caps).t95_s
+    tr = result.trajectory
+    x = tr[:, TRAJECTORY_COLUMNS.index("true_x_m")] if len(tr) else np.zeros(0)
+    y = tr[:, TRAJECTORY_COLUMNS.index("true_y_m")] if len(tr) else np.zeros(0)
+    edge = distance_to_obstacles(truth.world, x, y) - r
+    step = np.append(np.hypot(np.diff(x), np.diff(y)), 0.0) if len(x) else np.zeros(0)
     return {
-        "bound_t95_s": round(b, 3) if b is not None else None,
+        "bound_t95_s": round(b, 3),
         "t95_over_bound": round(t95 / b, 5) if t95 is not None and b else None,
         "done_below_099": result.end_reason == "done" and m["coverage"] < 0.99,
+        "rule_bound_t95_s": round(rb, 3),
+        "t95_over_rule_bound": round(t95 / rb, 5) if t95 is not None and rb else None,
+        "rule_route_speed_mps": round(rule_route_speed_mps(step, edge, caps), 5),
     }
 
 

@@ -51,6 +51,9 @@ class Explorable:
     travel_m: np.ndarray  # lower bound of the path length from the start (inf: unreachable)
     first_view_m: np.ndarray  # travel to the nearest pose that sees the cell (inf: never)
     counted: np.ndarray  # bool: the explorable cells (free, ≥ margin from surfaces, seen)
+    starts: np.ndarray  # (n, 2) rows/cols the travel is measured from
+    opaque: np.ndarray  # bool: cells that stop the rays
+    range_m: float  # the sensor range the first views were found with
 
     @property
     def n_counted(self) -> int:
@@ -67,7 +70,11 @@ class LowerBound:
 
 
 @numba.njit(cache=True)
-def _dijkstra16(mask: np.ndarray, starts: np.ndarray, res: float) -> np.ndarray:  # pragma: no cover
+def _dijkstra16(
+    mask: np.ndarray, starts: np.ndarray, res: float, slowness: np.ndarray
+) -> np.ndarray:  # pragma: no cover
+    """Least cost from `starts` over `mask`: a step costs its length times the mean of the two
+    cells' `slowness` (1: metres; s/m: seconds)."""
     h, w = mask.shape
     dist = np.full((h, w), np.inf)
     heap = [(0.0, np.int64(0))]
@@ -99,7 +106,7 @@ def _dijkstra16(mask: np.ndarray, starts: np.ndarray, res: float) -> np.ndarray:
                 ok = True
             if not ok:
                 continue
-            nd = d + res * math.sqrt(dr * dr + dc * dc)
+            nd = d + res * math.sqrt(dr * dr + dc * dc) * 0.5 * (slowness[r, c] + slowness[nr, nc])
             if nd < dist[nr, nc]:
                 dist[nr, nc] = nd
                 heapq.heappush(heap, (nd, np.int64(nr * w + nc)))
@@ -185,21 +192,38 @@ def explorable_cells(
         starts = np.column_stack((rr[near], cc[near])) if near.any() else np.zeros((0, 2), int)
     else:
         starts = np.array([[sr, sc]])
-    travel = _dijkstra16(reachable, starts.astype(np.int64), res_m) / _KNIGHT_RATIO
+    starts = starts.astype(np.int64)
+    travel = _dijkstra16(reachable, starts, res_m, np.ones(sd_m.shape)) / _KNIGHT_RATIO
     opaque = sd_m < 0.75 * res_m  # walls thinner than a cell still stop the rays
     first = first_view(opaque, travel, res_m, range_m, RAYS, POSE_STRIDE)
     counted = (sd_m >= margin_m) & np.isfinite(first)
-    return Explorable(reachable, travel, first, counted)
+    return Explorable(reachable, travel, first, counted, starts, opaque, range_m)
+
+
+def travel_time_s(ex: Explorable, slowness_s_per_m: np.ndarray, res_m: float) -> np.ndarray:
+    """Least travel time from the start to every reachable cell when crossing a cell takes
+    `slowness_s_per_m` per metre (a lower bound of the disc centre's, as `travel_m` is)."""
+    return _dijkstra16(ex.reachable, ex.starts, res_m, slowness_s_per_m) / _KNIGHT_RATIO
+
+
+def first_view_s(ex: Explorable, travel_s: np.ndarray, res_m: float) -> np.ndarray:
+    """Per cell, the least of `travel_s` over the reachable poses that see it (as
+    `first_view_m`)."""
+    return first_view(ex.opaque, travel_s, res_m, ex.range_m, RAYS, POSE_STRIDE)
 
 
 def lower_bound(ex: Explorable, speed_mps: float = 0.25) -> LowerBound:
     """Times before which no strategy can have seen 95 %, 99 %, 100 % of the explorable cells."""
-    d = np.sort(ex.first_view_m[ex.counted])
+    return bound_of(ex.first_view_m[ex.counted] / speed_mps, speed_mps)
+
+
+def bound_of(times_s: np.ndarray, speed_mps: float) -> LowerBound:
+    """The 95 %, 99 % and 100 % quantiles of the explorable cells' first-view times."""
+    d = np.sort(times_s)
     if d.size == 0:
         return LowerBound(0, 0.0, 0.0, 0.0, speed_mps)
 
     def q(frac: float) -> float:
-        i = max(0, math.ceil(frac * d.size) - 1)
-        return float(d[i]) / speed_mps
+        return float(d[max(0, math.ceil(frac * d.size) - 1)])
 
     return LowerBound(int(d.size), q(0.95), q(0.99), q(1.0), speed_mps)
