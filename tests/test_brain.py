@@ -106,6 +106,40 @@ def test_a_strategy_that_asks_queries_the_brains_one_obstacle_memory(strategy: s
     assert held.returns_nearest_along(ahead, 0.3, 20.0, 1.0) == float("inf")
 
 
+@pytest.mark.parametrize("strategy", ["nbv", "explore_lite", "wall"])
+def test_the_planning_strategies_plan_round_the_one_memorys_bump_layer(strategy: str) -> None:
+    """No bump list of their own: a press folded into the governor's memory is in the
+    strategy's view (map frame) on the same tick; a new map forgets the strategy's copies and
+    keeps the governor's (odometry frame)."""
+    from mazebot.contacts import PRESSED
+
+    brain = Brain(CFG, strategy, "odom", seed=1)
+    view = brain.strategy.contacts  # type: ignore[union-attr]
+    assert view.layer is brain.governor.memory.contacts and not view.owns_layer
+    for k, pressed in enumerate([False, True]):
+        t = 0.1 * k
+        brain.sense(Odometry(t, Pose2D()), _wall_scan(t))
+        d = brain.decide(t, Odometry(t, Pose2D()), (False, pressed, False))
+    assert d.output.status == "bumper" and len(view) == 3
+    assert view.array()[1] == pytest.approx([CFG.robot.radius_m + 0.02, 0.0])
+    brain._lose_map(0.1, "test")
+    brain.decide(0.2, Odometry(0.2, Pose2D()), (False, False, False))
+    assert len(view) == 0 and len(brain.governor.memory.contacts.array(PRESSED)) == 3
+
+
+def test_a_blocked_press_is_the_strategys_contact_not_the_governors() -> None:
+    """The press the Brain shows for the governor's `blocked` is remembered for the strategy
+    (it plans round it), not for the governor (which blocks on real presses only)."""
+    from mazebot.contacts import PRESSED, SHOWN
+
+    brain = Brain(CFG, "nbv", "odom", seed=1)
+    brain._blocked = 1  # the governor stopped it short on the last tick
+    brain.sense(Odometry(0.0, Pose2D()), _wall_scan(0.0))
+    brain.decide(0.0, Odometry(0.0, Pose2D()), (False, False, False))
+    layer = brain.governor.memory.contacts
+    assert len(layer.array(SHOWN)) == 3 and len(layer.array(PRESSED)) == 0
+
+
 def test_a_strategy_without_the_hook_is_handed_nothing() -> None:
     from mazebot.explore.base import UsesMemory
 

@@ -192,6 +192,7 @@ class Brain:
         self.maps_lost.append({"t_s": round(t_s, 3), "reason": reason})
         self._reloc_unconfirmed = False
         self.mapper = make_mapper(self.mapper_name, self.config, self._streams.mapper)
+        self.governor.memory.new_map()  # the contacts' map-frame copies belong to the old map
         if self.strategy is not None:
             self.strategy.reset(self._streams.strategy)
         self.trust.reset()
@@ -238,6 +239,10 @@ class Brain:
                     b or k == self._blocked for k, b in enumerate(seen_bumpers)
                 )
             strategy_obs = obs if seen_bumpers == bumpers else replace(obs, bumpers=seen_bumpers)
+            if self.governed:  # the bump layer first, so the strategy queries this tick's bump
+                self.governor.memory.observe_contacts(
+                    obs.odom.pose, obs.pose, bumpers, seen_bumpers, obs.scan, obs.scan_is_new, t_s
+                )
             out = self.strategy.step(strategy_obs, grid, t_s)
         else:
             raise ValueError("a Brain without a strategy needs the command to decide on")

@@ -10,10 +10,13 @@ A small layered costmap (as Nav2's layers), queried through one small interface:
   (NaN, or under range_min) are kept apart as points at range_min when the geometry says
   `nan_is_near` (the governor counts them, a strategy's `returns_nearest_along` does not);
 - **contacts**: where a bumper closed (what the robot hit may be in neither map nor scan), with
-  the bumper geometry in one place (`BUMPER_SPANS_RAD`, `contact_points`).
+  the bumper geometry in one place (`BUMPER_SPANS_RAD`, `contact_points`) — `mazebot.contacts`:
+  each point in the odometry frame (the governor's) and in the map frame of its tick (the
+  strategies' planning), tagged with whom it is for (`PRESSED`, `SHOWN`).
 
-`ContactLayer` is the contact memory alone (the strategies' "bump list": their planners mark
-its points as obstacles); `ObstacleMemory` holds all three layers and answers
+`ContactLayer` is the contact memory alone (the strategies query its map-frame points through
+`mazebot.explore.bumps.BumpView`, each with its own max age and max points, and plan round
+them); `ObstacleMemory` holds all three layers and answers
 `clearance_m(x, y)` (the centre's distance to the nearest remembered obstacle),
 `nearest_obstacle_along(...)` (the least such distance over a stretch of motion, per layer;
 the compiled kernels behind it are `mazebot.obstacle_kernels`)
@@ -31,8 +34,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mazebot.contacts import (
+    BUMPER_SPANS_RAD,
+    CONTACT_OUT_M,
+    PRESSED,
+    SHOWN,
+    Bumpers,
+    ContactLayer,
+    contact_points,
+)
 from mazebot.mapping.grid import OccupancyGrid
-from mazebot.msgs import LaserScan, Pose2D, wrap_angle
+from mazebot.msgs import LaserScan, Pose2D
 from mazebot.obstacle_kernels import (
     GridQuery,
     Motion,
@@ -46,9 +58,11 @@ from mazebot.obstacle_kernels import (
 from mazebot.scan_memory import ScanMemory
 from mazebot.seen_memory import SeenMemory
 
-__all__ = [  # the kernels and their bundles come with the memory (`mazebot.obstacle_kernels`)
+__all__ = [  # the kernels, their bundles and the contact layer come with the memory
     "BUMPER_SPANS_RAD",
     "CONTACT_OUT_M",
+    "PRESSED",
+    "SHOWN",
     "ContactLayer",
     "GridQuery",
     "LayerDistances",
@@ -62,97 +76,6 @@ __all__ = [  # the kernels and their bundles come with the memory (`mazebot.obst
     "points_nearest_along",
     "scan_points",
 ]
-
-# contact angle from the heading covered by each bumper (gazebo_ros_kobuki):
-# LEFT (30°, 90°], CENTER [−30°, 30°], RIGHT [−90°, −30°); nothing behind
-BUMPER_SPANS_RAD = (
-    (math.radians(30.0), math.radians(90.0)),
-    (math.radians(-30.0), math.radians(30.0)),
-    (math.radians(-90.0), math.radians(-30.0)),
-)
-CONTACT_SAMPLES = 3  # contact points per pressed bumper, spread over its span
-CONTACT_OUT_M = 0.02  # contact points this far outside the robot's edge
-SEEN_THROUGH_M = 0.3  # a return this far beyond a contact point: nothing is there
-
-
-def contact_points(
-    pose: Pose2D, bumpers: tuple[bool, bool, bool], radius_m: float
-) -> list[tuple[float, float]]:
-    """Where a pressed bumper may have touched something, in the pose's frame: for each pressed
-    bumper, `CONTACT_SAMPLES` points over the middle of its span (the contact is somewhere on
-    it), `CONTACT_OUT_M` outside the edge."""
-    r = radius_m + CONTACT_OUT_M
-    out: list[tuple[float, float]] = []
-    for pressed, (lo, hi) in zip(bumpers, BUMPER_SPANS_RAD, strict=True):
-        if not pressed:
-            continue
-        step = (hi - lo) / CONTACT_SAMPLES
-        for k in range(CONTACT_SAMPLES):
-            a = pose.yaw_rad + lo + (k + 0.5) * step
-            out.append((pose.x_m + r * math.cos(a), pose.y_m + r * math.sin(a)))
-    return out
-
-
-class ContactLayer:
-    """Contact points remembered as obstacles: the newest `max_points`, each for `horizon_s`."""
-
-    def __init__(self, radius_m: float, horizon_s: float = math.inf, max_points: int = 200):
-        self.radius_m = radius_m
-        self.horizon_s = horizon_s
-        self.max_points = max_points
-        self.reset()
-
-    def reset(self) -> None:
-        self._xy: list[tuple[float, float]] = []
-        self._t: list[float] = []
-        self._array: np.ndarray | None = None
-
-    def __len__(self) -> int:
-        return len(self._xy)
-
-    def add(self, pose: Pose2D, bumpers: tuple[bool, bool, bool], t_s: float) -> None:
-        """Remember where the pressed bumpers touched (`contact_points`), and forget points
-        older than the horizon."""
-        pts = contact_points(pose, bumpers, self.radius_m)
-        self._xy += pts
-        self._t += [t_s] * len(pts)
-        keep = [i for i, t in enumerate(self._t) if t_s - t < self.horizon_s][-self.max_points :]
-        self._xy = [self._xy[i] for i in keep]
-        self._t = [self._t[i] for i in keep]
-        self._array = None
-
-    def points(self) -> tuple[tuple[float, float], ...]:
-        """The remembered contact points (x, y), oldest first."""
-        return tuple(self._xy)
-
-    def times(self) -> np.ndarray:
-        """When each contact point was remembered, s (as `array`'s rows)."""
-        return np.asarray(self._t, dtype=np.float64)
-
-    def array(self) -> np.ndarray:
-        """The remembered contact points, shape (n, 2) (do not modify: it is kept)."""
-        if self._array is None:
-            self._array = np.asarray(self._xy, dtype=np.float64).reshape(-1, 2)
-        return self._array
-
-    def forget_seen_through(self, scan: LaserScan, pose: Pose2D) -> None:
-        """Drop contact points the scan sees past by more than `SEEN_THROUGH_M` (a stuck
-        bumper's phantom contacts: nothing is there)."""
-        if not self._xy:
-            return
-        b = self.array()
-        dx, dy = b[:, 0] - pose.x_m, b[:, 1] - pose.y_m
-        d = np.hypot(dx, dy)
-        rel = wrap_angle(np.arctan2(dy, dx) - pose.yaw_rad)
-        i = np.round((rel - scan.angle_min) / scan.angle_increment)
-        inside = (i >= 0) & (i < len(scan.ranges))
-        r = np.full(len(b), np.nan)
-        r[inside] = np.asarray(scan.ranges)[i[inside].astype(np.int64)]
-        keep = ~(np.isfinite(r) & (r > d + SEEN_THROUGH_M))
-        if not keep.all():
-            self._xy = [xy for xy, k in zip(self._xy, keep, strict=True) if k]
-            self._t = [t for t, k in zip(self._t, keep, strict=True) if k]
-            self._array = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -208,11 +131,13 @@ class ObstacleMemory:
         odom_pose: Pose2D,
         scan: LaserScan | None,
         scan_is_new: bool,
-        bumpers: tuple[bool, bool, bool],
+        bumpers: Bumpers,
         t_s: float,
+        map_pose: Pose2D | None = None,
     ) -> None:
         """Fold in one tick (odometry frame): the current scan's returns (remembered when new,
-        every `scan_stride`-th beam) and a contact where a bumper is pressed."""
+        every `scan_stride`-th beam) and a contact where a bumper is pressed (its map-frame
+        copy at `map_pose`, default the odometry pose; `ContactLayer`)."""
         p = odom_pose
         if scan is not None and len(scan.ranges):
             ranges = np.asarray(scan.ranges, dtype=np.float64)
@@ -235,10 +160,28 @@ class ObstacleMemory:
             self._now, self._now_t = np.zeros((0, 2)), np.zeros(0)
         if self.seen.horizon_s > 0:
             self.seen.mark_footprint(t_s, p.x_m, p.y_m, self.radius_m)
-        if any(bumpers):
-            self.contacts.add(p, bumpers, t_s)
-        elif scan is not None and scan_is_new:
-            self.contacts.forget_seen_through(scan, p)
+        mp = p if map_pose is None else map_pose
+        self.contacts.observe(p, mp, bumpers, bumpers, scan, scan_is_new, t_s)
+
+    def observe_contacts(
+        self,
+        odom_pose: Pose2D,
+        map_pose: Pose2D,
+        pressed: Bumpers,
+        shown: Bumpers,
+        scan: LaserScan | None,
+        scan_is_new: bool,
+        t_s: float,
+    ) -> None:
+        """Fold this tick's contacts in before the strategy steps (the Brain: `pressed` the
+        bumpers, `shown` what the strategy is shown), so a strategy sees its bump at once;
+        `observe` then leaves the contacts of this tick alone (`ContactLayer.observe`)."""
+        self.contacts.observe(odom_pose, map_pose, pressed, shown, scan, scan_is_new, t_s)
+
+    def new_map(self) -> None:
+        """The mapper started a new map: the map-frame copies of the contacts are forgotten
+        (`ContactLayer.new_map`); the odometry-frame layers stay."""
+        self.contacts.new_map()
 
     def nearest_obstacle_along(
         self,

@@ -38,14 +38,15 @@ class Strategy(Protocol):
       strategy finds its way.
     - ``use_memory(memory)`` (`UsesMemory`): the Brain hands over the run's one obstacle
       memory (`mazebot.obstacle_memory.ObstacleMemory`: the scan returns of the last
-      ``safety.memory_s`` and the contacts, odometry frame), once, after construction; the
+      ``safety.memory_s`` and the contacts, `mazebot.contacts`), once, after construction; the
       governor observes into it each tick after the strategy's step, and a strategy queries
       it (with its own max age) instead of keeping a copy. `mazebot run` and the ROS node
       build a Brain, so both hand it over (the gym environment's Brain has no strategy: the
-      learner's action is the command). ``nbv``'s arc guard and
-      ``wander`` use it. A strategy's bump list in the map frame, which it plans around and
-      forgets on its own terms, stays its own (``nbv``, ``explore_lite``, ``wall``: a
-      `ContactLayer` each); ``grid`` keeps its own bump handling on purpose: it is the
+      learner's action is the command). ``nbv``'s arc guard and ``wander`` query its scan
+      and contact layers; ``nbv``, ``explore_lite`` and ``wall`` plan round its bump layer's
+      map-frame points through a `mazebot.explore.bumps.BumpView` each (their max age, max
+      points and forgetting as query parameters; the Brain folds the tick's bumps in before
+      the strategy steps). ``grid`` keeps its own bump handling on purpose: it is the
       report's algorithm, kept exact.
     """
 

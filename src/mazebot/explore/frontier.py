@@ -30,12 +30,13 @@ from typing import Any, ClassVar
 import numpy as np
 
 from mazebot.explore.base import Observation, StrategyOutput, route_telemetry
+from mazebot.explore.bumps import BumpView
 from mazebot.explore.config import FrontierConfig
 from mazebot.explore.frontier_search import Frontier, SearchResult, search
 from mazebot.explore.pursuit import pursue
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Twist, wrap_angle
-from mazebot.obstacle_memory import ContactLayer
+from mazebot.obstacle_memory import ObstacleMemory
 from mazebot.sections import RobotConfig
 
 
@@ -53,8 +54,13 @@ class FrontierExplorer:
         self, config: FrontierConfig, robot: RobotConfig, rng: np.random.Generator
     ) -> None:
         self.cfg = config
-        self.contacts = ContactLayer(robot.radius_m)  # bumps remembered as obstacles
+        # bumps remembered as obstacles (the one memory's bump layer), for good
+        self.contacts = BumpView(robot.radius_m)
         self.reset(rng)
+
+    def use_memory(self, memory: ObstacleMemory) -> None:
+        """The Brain's obstacle memory for the bumps (`mazebot.explore.base.UsesMemory`)."""
+        self.contacts.use_memory(memory)
 
     def reset(self, rng: np.random.Generator) -> None:
         self.rng = rng
@@ -76,11 +82,9 @@ class FrontierExplorer:
     # -- the state machine ---------------------------------------------------------------
     def step(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> StrategyOutput:
         c = self.cfg
-        if obs.scan is not None and obs.scan_is_new:
-            self.contacts.forget_seen_through(obs.scan, obs.pose)
+        self.contacts.observe(obs, t_s)  # seen-through contacts forgotten (`mazebot.contacts`)
         if any(obs.bumpers) and t_s >= self.backup_until_s:
             self.backup_until_s = t_s + c.backup_s
-            self.contacts.add(obs.pose, obs.bumpers, t_s)
             self._fail_goal(t_s)
         if t_s < self.backup_until_s:
             return self._out(Twist(-0.1, 0.0), "bumper")

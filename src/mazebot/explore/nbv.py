@@ -40,6 +40,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from mazebot.explore.base import StrategyOutput, route_telemetry
+from mazebot.explore.bumps import BumpView
 from mazebot.explore.config import NbvConfig
 from mazebot.explore.nbv_escape import escape_heading, occupied_near
 from mazebot.explore.nbv_guard import ArcGuard
@@ -47,7 +48,7 @@ from mazebot.explore.nbv_looks import LookLedger
 from mazebot.explore.nbv_plan import PlanParams, View, ViewPlan, plan_views
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Observation, Twist, wrap_angle
-from mazebot.obstacle_memory import ContactLayer, ObstacleMemory
+from mazebot.obstacle_memory import ObstacleMemory
 from mazebot.sections import LaserConfig, RobotConfig
 
 
@@ -103,9 +104,9 @@ class NbvExplorer:
     ) -> None:
         self.cfg = config
         self.laser = laser
-        # bumps remembered as obstacles, for a while: a contact in a narrow gap must not close
-        # the way in for good
-        self.contacts = ContactLayer(robot.radius_m, config.contact_memory_s)
+        # bumps remembered as obstacles (the one memory's bump layer), for a while: a contact
+        # in a narrow gap must not close the way in for good
+        self.contacts = BumpView(robot.radius_m, config.contact_memory_s)
         self.looks = LookLedger(config.dud_looks, config.dud_reveal_frac)
         self.guard = ArcGuard(
             laser, config.guard_memory_s, 4, robot.radius_m + config.guard_edge_m,
@@ -114,8 +115,10 @@ class NbvExplorer:
         self.reset(rng)
 
     def use_memory(self, memory: ObstacleMemory) -> None:
-        """The Brain's obstacle memory for the arc guard (`mazebot.explore.base.UsesMemory`)."""
+        """The Brain's obstacle memory for the arc guard and the bumps
+        (`mazebot.explore.base.UsesMemory`)."""
         self.guard.use_memory(memory)
+        self.contacts.use_memory(memory)
 
     def reset(self, rng: np.random.Generator) -> None:
         c = self.cfg
@@ -151,9 +154,9 @@ class NbvExplorer:
     def step(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> StrategyOutput:
         c = self.cfg
         self.guard.observe(obs, t_s)
+        self.contacts.observe(obs, t_s)
         if any(obs.bumpers) and t_s >= self.backup_until_s:
             self.backup_until_s = t_s + c.backup_s
-            self.contacts.add(obs.pose, obs.bumpers, t_s)
             self._fail_goal(t_s, "bump")
             if self._pinned(obs, t_s):
                 self.backup_until_s = t_s
@@ -203,7 +206,7 @@ class NbvExplorer:
         views = [v for v in plan.views if v.gain >= c.min_gain_cells]
         if not views and len(self.contacts):
             # nothing left but perhaps behind a contact: forget the contacts and look again
-            self.contacts.reset()
+            self.contacts.forget(t_s)
             plan = plan_views(grid, obs.pose, self.params, (), pen, self.looks.dud)
             self.plan = plan
             views = [v for v in plan.views if v.gain >= c.min_gain_cells]
@@ -265,7 +268,7 @@ class NbvExplorer:
         if self._pinned(obs, t_s):
             # arriving again where it stands, with nothing to turn to: the views it can reach
             # are only its own cells (walled in by contacts): forget them and drive out
-            self.contacts.reset()
+            self.contacts.forget(t_s)
             self._start_escape(obs, grid, t_s)
         else:
             self.mode = "plan"

@@ -35,10 +35,11 @@ from typing import ClassVar
 import numpy as np
 
 from mazebot.explore.base import Observation, Status, StrategyOutput
+from mazebot.explore.bumps import BumpView
 from mazebot.explore.config import WallConfig
 from mazebot.mapping.grid import OCCUPIED, OccupancyGrid
 from mazebot.msgs import Pose2D, Twist
-from mazebot.obstacle_memory import ContactLayer
+from mazebot.obstacle_memory import ObstacleMemory
 from mazebot.sections import LaserConfig, RobotConfig
 
 REACH_M = 1.6  # map window around the robot that the follower looks at
@@ -87,7 +88,14 @@ class WallFollower:
         self.cfg = config
         self.radius_m = float(robot.radius_m)
         self.mount_x_m = float(laser.mount_x_m)
+        # bumps remembered as obstacles (the one memory's bump layer): the newest 50, for
+        # bump_memory_s
+        self.contacts = BumpView(self.radius_m, self.cfg.bump_memory_s, max_points=50)
         self.reset(rng)
+
+    def use_memory(self, memory: ObstacleMemory) -> None:
+        """The Brain's obstacle memory for the bumps (`mazebot.explore.base.UsesMemory`)."""
+        self.contacts.use_memory(memory)
 
     def reset(self, rng: np.random.Generator) -> None:
         self.mode = "seek"
@@ -98,7 +106,7 @@ class WallFollower:
         self.history: deque[tuple[float, float, float]] = deque()
         self.last_hist_s = -math.inf
         self.escape_yaw = 0.0
-        self.contacts = ContactLayer(self.radius_m, self.cfg.bump_memory_s, max_points=50)
+        self.contacts.reset()
         self.leave_goal = (0.0, 0.0)
         self.last_escape_s = -math.inf
         self.side_m: float | None = None
@@ -189,6 +197,7 @@ class WallFollower:
         yaw = obs.pose.yaw_rad
         dyaw = 0.0 if self.prev_yaw is None else math.remainder(yaw - self.prev_yaw, 2 * math.pi)
         self.prev_yaw = yaw
+        self.contacts.observe(obs, t_s)
         pts, blind = self._points(obs, grid)
         d_r, b_r, d_l = self._sides(pts)
         free = self._free_headings(pts, blind)
@@ -199,7 +208,6 @@ class WallFollower:
 
         if any(obs.bumpers):
             self.bump_until_s = t_s + c.bump_back_s
-            self.contacts.add(obs.pose, obs.bumpers, t_s)
             self._set("bumper", t_s, "bump: back off, then turn left")
         if t_s < self.bump_until_s:
             return self._out(Twist(-0.1, 0.0), "bumper")
