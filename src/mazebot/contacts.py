@@ -142,7 +142,8 @@ class ContactLayer:
         young = t_s - self._t < self.horizon_s
         for bit in (PRESSED, SHOWN):  # a row past one kind's retention is left to the other's
             idx = np.flatnonzero(self._kind & bit)
-            old = np.concatenate([idx[:-self.max_points], idx[~young[idx]]]).astype(np.int64)
+            over = idx[: max(len(idx) - self.max_points, 0)]
+            old = np.concatenate([over, idx[~young[idx]]]).astype(np.int64)
             self._kind[old] &= np.uint8(~bit & 0xFF)
         self._select(self._kind > 0)
 
