@@ -19,15 +19,9 @@ from mazebot.sim.laser import scan_from_config
 R = 0.178
 
 
-def _grid(value: int, size_m: float = 6.0) -> np.ndarray:
-    n = int(size_m / 0.05)
-    return np.full((n, n), value, dtype=np.int8)
-
-
-def _centres(data: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    xs = -3.0 + (np.arange(data.shape[1]) + 0.5) * 0.05
-    ys = -3.0 + (np.arange(data.shape[0]) + 0.5) * 0.05
-    return np.meshgrid(xs, ys)
+def _map(value: int) -> OccupancyGrid:
+    """A 6 m grid of one value, centred on the origin, 5 cm cells."""
+    return OccupancyGrid(0.05, -3.0, -3.0, np.full((120, 120), value, dtype=np.int8))
 
 
 STILL = Motion(0.0, 0.0, 0.0, 0.0, 0.0, 1)
@@ -41,7 +35,7 @@ def test_the_memory_remembers_scans_and_contacts_in_its_own_frame() -> None:
     mem = ObstacleMemory(R, g, scan_horizon_s=30.0, scan_stride=4)
     scan = scan_from_config(la, 0.0, np.full(la.beams, 1.0))
     mem.observe(Pose2D(), scan, True, (False, False, False), 0.0)
-    free = OccupancyGrid(0.05, -3.0, -3.0, _grid(FREE))
+    free = _map(FREE)
     q = GridQuery(1.0, R, True)
     d = mem.nearest_obstacle_along(STILL, STILL, free, q, 0.0)
     assert d.scan_m == pytest.approx(1.0 - 0.087, abs=0.01) and d.memory_m == pytest.approx(
@@ -64,7 +58,7 @@ def test_unknown_cells_a_beam_crossed_or_the_robot_covered_do_not_count() -> Non
                      la.mount_x_m, True)  # fmt: skip
     seen = SeenMemory(30.0, 8.0, 0.05, 3.0, 4)
     mem = ObstacleMemory(R, g, 30.0, 4, seen)
-    unknown = OccupancyGrid(0.05, -3.0, -3.0, _grid(UNKNOWN))
+    unknown = _map(UNKNOWN)
     q = GridQuery(0.8, R, True)
     ahead = Motion(0.0, 0.0, 0.0, 0.3, 0.0, 4)
     before = mem.nearest_obstacle_along(ahead, ahead, unknown, q, 0.0).map_unknown_m
@@ -76,9 +70,9 @@ def test_unknown_cells_a_beam_crossed_or_the_robot_covered_do_not_count() -> Non
     after = mem.nearest_obstacle_along(ahead, ahead, unknown, q, 0.0).map_unknown_m
     assert before < R + 0.05 and R - 0.05 < after < R + 0.05  # the flanks still count...
     # ...but in a corridor seen end to end, nothing unknown is left on the way
-    data = _grid(UNKNOWN)
-    _, ys = _centres(data)
-    data[np.abs(ys) > 0.6] = 100
+    data = _map(UNKNOWN).data.copy()
+    rows_y = -3.0 + (np.arange(data.shape[0]) + 0.5) * 0.05
+    data[np.abs(rows_y) > 0.6, :] = 100  # the corridor's walls
     corridor = OccupancyGrid(0.05, -3.0, -3.0, data)
     for k in range(8):  # drove 0.8 m along it, looking ahead
         mem.observe(Pose2D(-0.8 + 0.1 * k, 0.0, 0.0), scan, True, (False, False, False), 0.1 * k)
@@ -101,7 +95,7 @@ def test_too_close_beams_count_for_the_governor_but_are_no_return_for_a_strategy
     r = np.full(la.beams, 1.0)
     r[: la.beams // 2] = np.nan  # the right half too close to measure
     mem.observe(Pose2D(), scan_from_config(la, 0.0, r), True, (False,) * 3, 0.0)
-    free = OccupancyGrid(0.05, -3.0, -3.0, _grid(FREE))
+    free = _map(FREE)
     q = GridQuery(1.0, R, True)
     assert mem.nearest_obstacle_along(STILL, STILL, free, q, 0.0).memory_m < 0.45
     assert mem.returns_nearest_along(STILL, 0.0, 30.0, 1.5) == pytest.approx(0.913, abs=0.01)

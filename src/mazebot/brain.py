@@ -240,7 +240,7 @@ class Brain:
                 )
             strategy_obs = obs if seen_bumpers == bumpers else replace(obs, bumpers=seen_bumpers)
             if self.governed:  # the bump layer first, so the strategy queries this tick's bump
-                self.governor.memory.observe_contacts(
+                self.governor.memory.contacts.observe(
                     obs.odom.pose, obs.pose, bumpers, seen_bumpers, obs.scan, obs.scan_is_new, t_s
                 )
             out = self.strategy.step(strategy_obs, grid, t_s)

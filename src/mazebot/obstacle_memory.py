@@ -163,21 +163,6 @@ class ObstacleMemory:
         mp = p if map_pose is None else map_pose
         self.contacts.observe(p, mp, bumpers, bumpers, scan, scan_is_new, t_s)
 
-    def observe_contacts(
-        self,
-        odom_pose: Pose2D,
-        map_pose: Pose2D,
-        pressed: Bumpers,
-        shown: Bumpers,
-        scan: LaserScan | None,
-        scan_is_new: bool,
-        t_s: float,
-    ) -> None:
-        """Fold this tick's contacts in before the strategy steps (the Brain: `pressed` the
-        bumpers, `shown` what the strategy is shown), so a strategy sees its bump at once;
-        `observe` then leaves the contacts of this tick alone (`ContactLayer.observe`)."""
-        self.contacts.observe(odom_pose, map_pose, pressed, shown, scan, scan_is_new, t_s)
-
     def new_map(self) -> None:
         """The mapper started a new map: the map-frame copies of the contacts are forgotten
         (`ContactLayer.new_map`); the odometry-frame layers stay."""
