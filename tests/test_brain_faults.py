@@ -101,3 +101,34 @@ def test_put_down_facing_unmapped_space_the_rays_through_the_mapped_wall_raise_d
     # without the see-through signal the same run never doubts its pose
     blind = _kidnapped_behind_a_wall(tmp_path, **{"recovery.trust_through_margin_m": 100.0})
     assert all(s == "ok" for _, s, _ in blind)
+
+
+def test_a_small_kidnap_the_map_check_misses_is_seen_by_the_next_scan(tmp_path: Path) -> None:
+    """Lifted 0.2 m back from the wall it looks at (the soak's random maze 3, seed 23: put down
+    0.17 m away, within the map check's tolerance, it drove on at full speed with its pose
+    0.16 m off and broke the speed rule): the first scan after the kidnap does not continue the
+    one before, so the pose is lost at once and the brain re-localises; before, it is never
+    judged moved."""
+    f = tmp_path / "kidnap.yaml"
+    f.write_text(
+        "version: 1\nfaults:\n"
+        "  - {kind: kidnap, at_s: 3, distance_m: 0.2, direction_deg: 0, turn_deg: 0}\n"
+    )
+    world = World(4.5, 3.2, (Box(1.3, 1.6, 0.1, 2.2),), Pose2D(0.5, 1.6, 0.0), "split")
+
+    def run(**overrides: object) -> list[tuple[float, bool]]:
+        cfg = with_overrides(MazebotConfig(), {"faults.file": str(f), **overrides})
+        ep = Episode(RunSpec(world, cfg, "nbv", "slam", seed=1, time_s=4.0))
+        out = []
+        while ep.t_s < 4.0 - 1e-9 and not ep.done:
+            fr = ep.step()
+            out.append((fr.t_s, ep.brain.reloc.active))
+            if ep.brain.reloc.active:
+                assert "the robot was moved" in ep.brain._lost_reason
+        return out
+
+    ticks = run()
+    assert not any(active for t, active in ticks if t < 3.0)
+    assert all(active for t, active in ticks if t >= 3.05)  # from the first scan after it
+    # without the check (a residual no scan reaches) the same kidnap goes unnoticed that long
+    assert not any(active for _, active in run(**{"recovery.jump_residual_m": 100.0}))

@@ -32,6 +32,7 @@ import numpy as np
 from mazebot.config import MazebotConfig
 from mazebot.explore.base import StrategyOutput, UsesMemory
 from mazebot.mapping.grid import OccupancyGrid
+from mazebot.mapping.scan_jump import ScanContinuity
 from mazebot.mapping.trust import MapTrust, TrustReport
 from mazebot.msgs import LaserScan, Observation, Odometry, Pose2D, Twist
 from mazebot.odometry_repair import OdometryRepair
@@ -107,6 +108,9 @@ class Brain:
             math.radians(rc.odom_slack_deg),
         )  # fmt: skip
         self.trust = MapTrust(rc, config.laser.mount_x_m)
+        self.continuity = ScanContinuity(
+            rc.trust_beam_stride, config.laser.mount_x_m, rc.jump_min_points
+        )
         self.guard = FaultGuard(rc, config.safety, config.contest, config.sim)
         self.pose = Pose2D()
         self.odom: Odometry | None = None
@@ -135,6 +139,7 @@ class Brain:
         if fixed.fault is not None and self._odom_fault is None:
             self._odom_fault = fixed.fault
         odom = fixed.odom
+        jump = None if scan is None else self.continuity.update(scan, odom.pose)
         if self.reloc.active:  # the map is frozen while the turn gathers its scans
             if scan is not None:
                 self.reloc.add(scan, odom.pose)
@@ -149,8 +154,14 @@ class Brain:
             frac = rep.contradicting_frac
             if frac is not None and frac < 0.5 * self.config.recovery.trust_suspect_frac:
                 self._reloc_unconfirmed = False  # a scan has agreed with the map since
+            if jump is not None and jump > self.config.recovery.jump_residual_m:
+                self.trust.mark_moved(
+                    f"the scan moved {jump:.2f} m from the last one with the odometry still: "
+                    "the robot was moved, the map is lost"
+                )
+        fold = None if self.trust.moved else scan  # not at a pose known wrong
         self.odom = odom
-        self.pose = self.mapper.update(odom, scan, truth if self.needs_truth else None)
+        self.pose = self.mapper.update(odom, fold, truth if self.needs_truth else None)
         if scan is not None:
             self.scan, self._scan_is_new = scan, True
         return self.pose

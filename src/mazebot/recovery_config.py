@@ -55,6 +55,15 @@ class RecoveryConfig(BaseModel):
     trust_doubt_hold_s: float = Field(
         2.0, ge=0, description="doubt lasts this long after the last doubtful scan, s"
     )
+    jump_residual_m: float = Field(
+        0.06,
+        gt=0,
+        description="a scan whose points lie this far (median) from the last scan's, moved by "
+        "the odometry between them: the robot was moved, the pose is lost, m",
+    )
+    jump_min_points: int = Field(
+        20, ge=1, description="points of a scan inside the last one's view needed to judge it"
+    )
     lag_gap_factor: float = Field(
         1.5, gt=1, description="a tick later than this many ticks is late"
     )

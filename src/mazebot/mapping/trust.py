@@ -19,6 +19,8 @@ Two verdicts on two strengths of evidence:
   ≥ `trust_doubt_frac` of its judged returns. It lasts `trust_doubt_hold_s` after the last such
   scan and ends only so: a kidnap along a corridor gives scans that mostly fit the map (walls
   alike 0.5 m further on) between the doubtful ones, so "a scan agreed" is no evidence.
+- *lost* at once when the brain saw the robot moved without its odometry (`mark_moved`: a scan
+  that does not continue the last one, `mazebot.mapping.scan_jump`).
 - *suspect* → *lost* (expensive: re-localise or a new map, `mazebot.brain`): on the stronger
   evidence — a scan with at least `trust_min_returns` returns on mapped cells and an *on free*
   share ≥ `trust_suspect_frac`, or mixed evidence: an *on free* share ≥
@@ -207,16 +209,30 @@ class MapTrust:
         self.reset()
 
     def reset(self) -> None:
+        self._moved = ""  # why the pose is lost at once (`moved`), until the next reset
         self._suspect_since: float | None = None
         self._doubt_until = -math.inf
         self._doubt_reason = ""
         self.report = TrustReport("ok", None)
+
+    @property
+    def moved(self) -> bool:
+        """Marked moved (`mark_moved`) since the last reset."""
+        return bool(self._moved)
+
+    def mark_moved(self, reason: str) -> None:
+        """The robot was moved as its odometry did not see (`mapping.scan_jump`): the pose is
+        lost now, whatever the map says, until `reset`."""
+        self._moved = reason
+        self.report = TrustReport("lost", self.report.contradicting_frac, reason)
 
     def update(
         self, t_s: float, scan: LaserScan | None, pose: Pose2D, grid: OccupancyGrid
     ) -> TrustReport:
         """Judge a new scan (None: keep the last verdict, ageing the suspicion and the doubt)."""
         c = self.config
+        if self._moved:
+            return self.report
         frac, dfrac = self.report.contradicting_frac, self.report.doubt_frac
         if scan is not None:
             v = judge_scan(scan, pose, self.mount_x_m, grid, c)
