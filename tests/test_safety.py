@@ -112,7 +112,9 @@ def test_wall_beside_known_only_from_map_slows_and_reverse_counts():
     grid = with_box(free_grid(), -1.0, 1.0, 0.45, 0.6)  # a wall 0.27 m from the left edge
     out = g.step(obs(0.0), grid, Twist(-0.2, 0.0), 0.0)
     assert out.state == "limited"
-    assert out.twist.linear_x == pytest.approx(-CFG.contest.near_speed_mps * 0.95)
+    assert out.twist.linear_x == pytest.approx(
+        -CFG.contest.near_speed_mps * (1 - CFG.safety.speed_margin_frac)
+    )
     out = g.step(obs(0.1), grid, FAST, 0.1)
     assert out.state == "limited" and out.twist.linear_x <= CFG.contest.near_speed_mps
 

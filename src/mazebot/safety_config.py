@@ -27,7 +27,11 @@ class SafetyConfig(BaseModel):
         2, ge=1, description="ticks of travel at max speed looked ahead along the motion"
     )
     speed_margin_frac: float = Field(
-        0.05, ge=0, lt=1, description="commanded limits sit this fraction under the rule's"
+        0.01,
+        ge=0,
+        lt=1,
+        description="commanded limits sit this fraction under the rule's (the simulated base "
+        "never overshoots a command; a right wheel k× faster drives (1 + k)/2 × it)",
     )
     contact_margin_m: float = Field(
         0.03,
