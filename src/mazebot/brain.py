@@ -32,9 +32,11 @@ import numpy as np
 from mazebot.config import MazebotConfig
 from mazebot.explore.base import StrategyOutput, UsesMemory
 from mazebot.mapping.grid import OccupancyGrid
+from mazebot.mapping.no_return import believable
 from mazebot.mapping.scan_jump import ScanContinuity
 from mazebot.mapping.trust import MapTrust, TrustReport
 from mazebot.msgs import LaserScan, Observation, Odometry, Pose2D, Twist
+from mazebot.nan_bursts import NanBursts
 from mazebot.odometry_repair import OdometryRepair
 from mazebot.plugins import governor_sections, make_mapper, make_strategy
 from mazebot.relocalise import Relocaliser
@@ -108,6 +110,8 @@ class Brain:
             math.radians(rc.odom_slack_deg),
         )  # fmt: skip
         self.trust = MapTrust(rc, config.laser.mount_x_m)
+        self._mount_x_m = config.laser.mount_x_m
+        self.nan_bursts = NanBursts()
         self.continuity = ScanContinuity(
             rc.trust_beam_stride, config.laser.mount_x_m, rc.jump_min_points
         )
@@ -143,10 +147,11 @@ class Brain:
         if self.reloc.active:  # the map is frozen while the turn gathers its scans
             if scan is not None:
                 self.reloc.add(scan, odom.pose)
-                self.scan, self._scan_is_new = scan, True
+                self.scan, self._scan_is_new = self.nan_bursts.filter(scan, odom.pose), True
             self.odom = odom
             self.pose = self.mapper.update(odom, None, None)
             return self.pose
+        scan_for_map = scan
         if scan is not None and not self.needs_truth:
             moved = odom.pose if self.odom is None else odom.pose.relative_to(self.odom.pose)
             predicted = moved if self.odom is None else self.pose.compose(moved)
@@ -159,11 +164,13 @@ class Brain:
                     f"the scan moved {jump:.2f} m from the last one with the odometry still: "
                     "the robot was moved, the map is lost"
                 )
-        fold = None if self.trust.moved else scan  # not at a pose known wrong
+            # a no-return through a mapped wall is not believed (`mapping.no_return`)
+            scan_for_map = believable(scan, predicted, self._mount_x_m, self.mapper.grid())
+        fold = None if self.trust.moved else scan_for_map  # not at a pose known wrong
         self.odom = odom
         self.pose = self.mapper.update(odom, fold, truth if self.needs_truth else None)
-        if scan is not None:
-            self.scan, self._scan_is_new = scan, True
+        if scan is not None:  # the governor's and the strategy's view (`mazebot.nan_bursts`)
+            self.scan, self._scan_is_new = self.nan_bursts.filter(scan, odom.pose), True
         return self.pose
 
     def _relocalise(self, t_s: float, reason: str) -> str | None:

@@ -159,7 +159,7 @@ def _contradicting(
             tol = k * resolution_m
             seen_through = True
             for side in (0.0, -tol, tol):
-                if not _crosses_wall(
+                if not crosses_wall(
                     ox - side * dy, oy + side * dx, dx, dy, r - through_margin_m, step,
                     data, origin_x_m, origin_y_m, resolution_m,
                 ):  # fmt: skip
@@ -173,7 +173,7 @@ def _contradicting(
 
 
 @numba.njit(cache=True)
-def _crosses_wall(
+def crosses_wall(
     x0, y0, dx, dy, length, step, data, origin_x_m, origin_y_m, resolution_m
 ):  # pragma: no cover - compiled
     """Does the segment from (x0, y0) along (dx, dy) for `length` m, sampled every `step`, meet a
