@@ -42,13 +42,22 @@ def _med_worst(xs: list[float], worst: Any = max, fmt: str = "{:.3f}") -> str:
     return f"{fmt.format(statistics.median(xs))} / {fmt.format(worst(xs))}"
 
 
+def _ratio(xs: list[float]) -> str:
+    """median / worst of t95 ratios (inf: 95 % not reached), '—' where none or not reached."""
+    if not xs:
+        return "—"
+    med, worst = statistics.median(xs), max(xs)
+    return " / ".join("—" if math.isinf(x) else f"{x:.1f}" for x in (med, worst))
+
+
 def table(rows: list[dict[str, Any]]) -> str:
     head = (
         "| class | strategy | mapper | runs | coverage median / worst | runs ≥ 0.99 | "
-        "done < 0.99 | t95/bound median / worst | collisions: runs with 0 / worst | "
-        "violations / penetration max m | mean speed m/s median / worst | "
+        "done < 0.99 | t95/bound median / worst | t95/rule bound median / worst | "
+        "collisions: runs with 0 / worst | violations / penetration max m | "
+        "mean speed m/s median / worst | rule's speed on the route m/s median | "
         "ticks > 0.11 m/s median | step ms mean / worst |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
     )
     lines = []
     keys = sorted({(r["class"], r["strategy"], r["mapper"]) for r in rows})
@@ -60,14 +69,21 @@ def table(rows: list[dict[str, Any]]) -> str:
         med = statistics.median(ratio)
         col = [r["collisions"] for r in rs]
         sp = [r["mean_speed_mps"] for r in rs]
+        # the rule-aware figures (mazebot.eval.rule_speed; rows from before them have none)
+        rule = [r.get("t95_over_rule_bound") for r in rs if "rule_bound_t95_s" in r]
+        rule_r = [math.inf if x is None else x for x in rule]
+        rsp = [r["rule_route_speed_mps"] for r in rs if r.get("rule_route_speed_mps") is not None]
         lines.append(
             f"| {klass} | {s} | {mp} | {len(rs)} | {_med_worst(cov, min)} | "
             f"{sum(c >= 0.99 for c in cov)} | {sum(r['done_below_099'] for r in rs)} | "
             f"{'—' if math.isinf(med) else f'{med:.1f}'} / "
             f"{'—' if math.isinf(max(ratio)) else f'{max(ratio):.1f}'} ({reached} reach 95%) | "
+            f"{_ratio(rule_r)} | "
             f"{sum(c == 0 for c in col)} / {max(col)} | "
             f"{sum(r['violations'] for r in rs)} / {max(r['max_penetration_m'] for r in rs):.3f} | "
-            f"{_med_worst(sp, min)} | {statistics.median(r['fast_share'] for r in rs):.2f} | "
+            f"{_med_worst(sp, min)} | "
+            f"{f'{statistics.median(rsp):.3f}' if rsp else '—'} | "
+            f"{statistics.median(r['fast_share'] for r in rs):.2f} | "
             f"{statistics.fmean(r['step_mean_ms'] for r in rs):.1f} / "
             f"{max(r['step_max_ms'] for r in rs):.0f} |"
         )
