@@ -100,3 +100,42 @@ def test_a_fast_spin_with_a_narrow_scan_keeps_the_gyros_heading() -> None:
     for seed in (0, 1):
         assert _spin_heading_error_deg({}, seed) < 1.5
         assert _spin_heading_error_deg(old, seed) > 2.5  # the previous live heading model
+
+
+def _drive_heading_error_deg(overrides: dict, seed: int) -> float:
+    """The live mapper's heading error after a look around in place (a perfect gyro) and a 3 m
+    drive at 0.1 m/s along a room whose walls are in view, the gyro drifting 0.03 rad per
+    metre (1.7°/m); the learnt bias is off (it needs 30 s of samples)."""
+    import math
+
+    from slam_synth import scan_at
+
+    cfg = with_overrides(
+        MazebotConfig(),
+        {"slam.live.particles": 10, "slam.live.heading_bias_window_s": 0.0, **overrides},
+    )
+    m = make_mapper("slam", cfg, np.random.default_rng(seed))
+    rng = np.random.default_rng(100 + seed)
+    fov = math.radians(60)
+    t, yaw = 0.0, 0.0
+    for _ in range(53):
+        yaw = 1.2 * t
+        scan = scan_at(Pose2D(0.0, 1.0, yaw), t, 320, fov, 0.01, rng)
+        m.update(Odometry(t, Pose2D(0.0, 0.0, math.remainder(yaw, 2 * math.pi))), scan)
+        t += 0.1
+    odom = Pose2D(0.0, 0.0, math.remainder(yaw, 2 * math.pi))
+    for k in range(300):
+        d = 0.01 * (k + 1)
+        true = Pose2D(d * math.cos(yaw), 1.0 + d * math.sin(yaw), yaw)
+        odom = odom.compose(Pose2D(0.01, 0.0, 0.03 * 0.01))
+        p = m.update(Odometry(t, odom), scan_at(true, t, 320, fov, 0.01, rng))
+        t += 0.1
+    return abs(math.degrees(math.remainder(p.yaw_rad - yaw, 2 * math.pi)))
+
+
+def test_walls_in_view_correct_a_drifting_gyro_while_driving() -> None:
+    """Spiral 1 and corridors 7 drifted so: the whole heading prior on a drive kept the filter
+    on the gyro's heading (5.2° off after 3 m here), the walls in view could not pull it back."""
+    for seed in (0, 1):
+        assert _drive_heading_error_deg({}, seed) < 4.2
+        assert _drive_heading_error_deg({"slam.live.heading_weight_travel": 1.0}, seed) > 5.0

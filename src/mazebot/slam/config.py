@@ -78,6 +78,13 @@ class FilterConfig(BaseModel):
         description="weight of the odometry prior in the matcher's objective (score − "
         "w² · Mahalanobis² / 2 to the odometry prediction; 0 = pure scan matching), √score",
     )
+    heading_weight_travel: float = Field(
+        1.0,
+        ge=0,
+        description="on an update due to travel (not rotation), the heading's share of the "
+        "odometry prior's weight (< 1: the walls in view correct the gyro's heading; a turn in "
+        "place keeps the whole prior, as a young map cannot), 1",
+    )
     max_correction_sigma: float = Field(
         4.0,
         gt=0,
@@ -185,7 +192,9 @@ class FilterConfig(BaseModel):
 # is the gyro's (0.2 × srt and stt, floor 0.0008 rad: a looser one let each particle's heading
 # walk with its own map during fast turns), its slow bias learnt from the filter and taken out
 # of the odometry, and the climber's steps started inside that tight correction box (third
-# session; docs/benchmarks.md, "Live mapper, third session").
+# session; docs/benchmarks.md, "Live mapper, third session"). On an update due to travel the
+# heading keeps 0.3 of the prior's weight (fourth session: with all of it the filter followed
+# the gyro's heading in spiral 1 and corridors 7; a turn in place keeps it all).
 LIVE_DEFAULTS: dict[str, Any] = {
     "particles": 30,
     "threads": 1,
@@ -202,6 +211,7 @@ LIVE_DEFAULTS: dict[str, Any] = {
     "min_sigma_m": 0.0015,
     "min_sigma_rad": 0.0008,
     "box_steps": True,
+    "heading_weight_travel": 0.3,
     "heading_bias_window_s": 120.0,
 }
 

@@ -6,9 +6,10 @@ origin: the map frame is then the base pose at the first scan). Later scans are 
 after `linear_update_m` of travel or `angular_update_rad` of rotation since the last processed
 one (others return False and change nothing). A processed scan: sample each particle's
 odometry motion (gmapping's srr, srt, str, stt), match the scan against the particle's own map
-(`matcher.match_all`: hill climbing, optionally with an odometry prior, never further than
-`max_correction_sigma` σ from the odometry prediction; then the matched pose or a draw from the
-improved proposal), update the weights with the scan likelihood, resample (low variance) when
+(`matcher.match_all`: hill climbing, optionally with an odometry prior — its heading term
+weighed by `heading_weight_travel` on an update due to travel rather than rotation — never
+further than `max_correction_sigma` σ from the odometry prediction; then the matched pose or a
+draw from the improved proposal), update the weights with the scan likelihood, resample (low variance) when
 N_eff < threshold × N, and fold the scan into every particle's map. Randomness comes only from
 the Generator passed in.
 
@@ -132,9 +133,11 @@ class ParticleFilter:
         normals = self.rng.standard_normal((n, 3))
         n_beams = len(beams.match_x)
         if n_beams >= 3:
+            isig = cfg.odometry_weight / sigma
+            if self._travelled(delta):
+                isig[:, 2] *= cfg.heading_weight_travel
             hyp = Hypotheses(
-                prior if cfg.match_from == "odometry" else predicted, prior, sigma, normals,
-                cfg.odometry_weight / sigma,
+                prior if cfg.match_from == "odometry" else predicted, prior, sigma, normals, isig,
                 np.maximum(cfg.max_correction_sigma * sigma, np.abs(predicted - prior) + 1e-9),
             )  # fmt: skip
             poses, dlogw, _scores = match_all(
@@ -160,6 +163,12 @@ class ParticleFilter:
             self.resamples += 1
         self.hist_poses.append(poses.copy())
         self.hist_parent.append(parents)
+
+    def _travelled(self, delta: np.ndarray) -> bool:
+        """Was this update due to travel rather than rotation (by the share of each threshold)?"""
+        cfg = self.cfg
+        trans = math.hypot(delta[0], delta[1]) / max(cfg.linear_update_m, 1e-9)
+        return trans >= abs(delta[2]) / max(cfg.angular_update_rad, 1e-9)
 
     def _low_variance(self, w: np.ndarray) -> np.ndarray:
         u = (self.rng.random() + np.arange(self.n)) / self.n
