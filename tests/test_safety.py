@@ -276,3 +276,19 @@ def test_without_blocking_a_remembered_contact_only_slows_the_robot():
         states[blocking] = (out.state, out.twist.linear_x)
     assert states[True] == ("blocked", 0.0)
     assert states[False][0] != "blocked" and states[False][1] == 0.05
+
+
+@pytest.mark.parametrize(("wall_y_m", "refused"), [(0.225, False), (0.175, True)])
+def test_the_map_refuses_motion_only_where_the_planners_would_not_route(wall_y_m, refused):
+    """One passability (`safety.map_pass_m`, nbv's lethal distance): a gap whose occupied cell
+    centres lie 0.225 m either side of the route (a 0.45 m gap) is driven into; cells 0.175 m
+    off the route are nearer than `map_pass_m` and refuse the approach."""
+    assert CFG.safety.map_pass_m == pytest.approx(0.20)
+    g = Governor(governor_sections(CFG))
+    grid = free_grid()
+    for y in (wall_y_m, -wall_y_m):
+        grid = with_box(grid, 0.05, 0.6, y - 0.01, y + 0.01)
+    g.step(obs(0.0), grid, Twist(), 0.0)
+    out = g.step(obs(0.1), grid, Twist(0.1, 0.0), 0.1)
+    assert (out.state == "blocked") == refused
+    assert (out.twist.linear_x == 0.0) == refused

@@ -72,10 +72,21 @@ __all__ = [  # the kernels, their bundles and the contact layer come with the me
     "SeenView",
     "contact_points",
     "grid_nearest_along",
+    "map_pass_margin_m",
     "memory_nearest_along",
     "points_nearest_along",
     "scan_points",
 ]
+
+
+def map_pass_margin_m(map_occupied_m: float, grid: OccupancyGrid, map_pass_m: float) -> float:
+    """The one passability of the map that the governor refuses by and the planners route by:
+    the room left between the centre's distance to the nearest occupied cell's centre and
+    `map_pass_m` (safety config; negative: too near). `map_occupied_m` is a
+    `LayerDistances.map_occupied_m` (the centre distance less half a cell's diagonal). With
+    0.20 m a 0.42 m gap stays passable, as the issue asks; the true surface is guarded by the
+    scan returns and the contacts, not by the coarse cells."""
+    return map_occupied_m + grid.resolution_m * math.sqrt(0.5) - map_pass_m
 
 
 @dataclass(frozen=True, slots=True)

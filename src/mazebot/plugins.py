@@ -33,7 +33,7 @@ StrategyBuilder = Callable[[MazebotConfig, np.random.Generator], Strategy]
 MapperBuilder = Callable[[MazebotConfig, np.random.Generator], Mapper]
 
 STRATEGIES: Mapping[str, StrategyBuilder] = {
-    "nbv": lambda c, rng: NbvExplorer(c.strategies.nbv, c.robot, c.laser, rng),
+    "nbv": lambda c, rng: NbvExplorer(c.strategies.nbv, c.robot, c.laser, rng, c.safety.map_pass_m),
     # the explore_lite-style reference (the default before nbv), under both names
     "explore_lite": lambda c, rng: FrontierExplorer(c.strategies.frontier, c.robot, rng),
     "frontier": lambda c, rng: FrontierExplorer(c.strategies.frontier, c.robot, rng),

@@ -31,9 +31,12 @@ the twist to send and why. Guarantees, in priority order:
    (``limited``).
 7. ``blocked`` — motion whose stopping distance (``horizon_ticks`` at the commanded speed plus
    braking to a stop) along the commanded arc would bring the edge within
-   ``contact_margin_m`` of a remembered obstacle (the current scan, the occupied map cells, the
-   contacts and scan returns of the last ``contact_memory_s``; see docs/benchmarks.md for what
-   a shorter memory here trades: fewer false blocks from drift, more bumps),
+   ``contact_margin_m`` of a remembered obstacle (the current scan, the contacts and scan
+   returns of the last ``contact_memory_s``; see docs/benchmarks.md for what a shorter memory
+   here trades: fewer false blocks from drift, more bumps), or the centre within
+   ``map_pass_m`` of an occupied map cell's centre — the one passability that the planners
+   route by (`mazebot.obstacle_memory.map_pass_margin_m`; `nbv`'s lethal distance is this
+   number), so that a gap they plan through is never refused by the map,
    and nearer than it is now (by 5 mm), is refused; turning in place is allowed (the disc sweeps nothing).
    The contacts are where a bumper closed (`mazebot.obstacle_memory`). Forward motion blocked
    names the bumper that would close (``blocked_bumper`` in the telemetry: left for a tight
@@ -57,7 +60,14 @@ import numpy as np
 
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Observation, Pose2D, Twist
-from mazebot.obstacle_memory import GridQuery, LayerDistances, Motion, ObstacleMemory, ScanGeometry
+from mazebot.obstacle_memory import (
+    GridQuery,
+    LayerDistances,
+    Motion,
+    ObstacleMemory,
+    ScanGeometry,
+    map_pass_margin_m,
+)
 from mazebot.safety_config import SafetyConfig
 from mazebot.sections import ContestConfig, LaserConfig, RobotConfig, SimConfig
 from mazebot.seen_memory import SeenMemory
@@ -142,9 +152,11 @@ class Governor:
     def _solid_along(
         self, obs: Observation, grid: OccupancyGrid, v: float, curv: float, t_s: float
     ) -> tuple[float, float]:
-        """(along, here): the edge's least distance to a remembered obstacle (the current scan,
-        the occupied map cells, the contacts and scan returns of the last
-        ``contact_memory_s``) over the stopping distance of speed `v`, and where it stands."""
+        """(along, here): the least room left over the stopping distance of speed `v`, and
+        where it stands — the edge's distance to the current scan, the contacts and the scan
+        returns of the last ``contact_memory_s`` less ``contact_margin_m``, and the centre's
+        distance to an occupied map cell's centre less ``map_pass_m`` (the planners' own
+        passability: `map_pass_margin_m`); negative: too near."""
         c = self.config
         stop = c.safety.horizon_ticks * abs(v) * c.sim.dt_s
         stop += v * v / (2.0 * c.robot.accel_linear_mps2)
@@ -155,7 +167,8 @@ class Governor:
                 obs, grid, length, curv, t_s, stop + c.safety.contact_margin_m,
                 c.safety.contact_memory_s,
             )  # fmt: skip
-            out.append(min(d.scan_m, d.memory_m, d.contacts_m, d.map_occupied_m) - r)
+            points = min(d.scan_m, d.memory_m, d.contacts_m) - r - c.safety.contact_margin_m
+            out.append(min(points, map_pass_margin_m(d.map_occupied_m, grid, c.safety.map_pass_m)))
         return out[0], out[1]
 
     def _braking_m(self, v0: float) -> float:
@@ -265,17 +278,18 @@ class Governor:
                 reason = "above the contest speed limit"
         v = max(-cap, min(cap, v))
         # never drive into a remembered obstacle: motion whose stopping distance would bring
-        # the edge within contact_margin_m of one, and nearer than now, is refused
+        # the edge within contact_margin_m of a return or contact, or the centre within
+        # map_pass_m of an occupied cell's centre, and nearer than now, is refused
         if self.blocking and v != 0.0 and min(d_scan, d_map, d_mem) < sc.contact_margin_m + look:
             along, here = self._solid_along(obs, grid, v, curv, t_s)
-            if along < sc.contact_margin_m and along < here - BLOCK_TOLERANCE_M:
+            if along < 0.0 and along < here - BLOCK_TOLERANCE_M:
                 # the side it would touch, for the strategy's bump handling (`blocked_bumper`)
                 side = 0 if curv > BLOCK_SIDE_CURV else 2 if curv < -BLOCK_SIDE_CURV else 1
                 tele["blocked_bumper"] = side if v > 0 else None
                 v = 0.0
                 state = "blocked"
                 reason = (
-                    f"a remembered obstacle {max(along, 0.0):.2f} m from the edge on the way: "
+                    f"a remembered obstacle {-along:.3f} m too near on the way: "
                     "no motion toward it, turning allowed"
                 )
 

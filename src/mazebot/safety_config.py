@@ -38,6 +38,14 @@ class SafetyConfig(BaseModel):
         ge=0,
         description="no motion that would bring the edge this near a remembered obstacle, m",
     )
+    map_pass_m: float = Field(
+        0.20,
+        gt=0,
+        description=(
+            "no motion brings the centre nearer than this to an occupied map cell's centre; "
+            "the planners route no nearer (nbv: its lethal distance), m"
+        ),
+    )
     contact_memory_s: float = Field(
         30.0,
         ge=0,

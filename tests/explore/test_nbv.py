@@ -145,3 +145,15 @@ def test_a_look_that_revealed_most_of_its_promise_gives_up_nothing_at_once() -> 
     ledger.promise(cells)
     ledger.settle(OccupancyGrid(res, g.origin_x_m, g.origin_y_m, seen))
     assert len(ledger.dud) == 0  # one failed look each: not yet given up
+
+
+def test_unseen_unknown_cells_are_not_passable_even_in_the_blind_ring() -> None:
+    data = np.zeros((60, 60), np.int8)
+    data[:, 33:] = -1  # unknown from 0.15 m to the right of the robot
+    grid = OccupancyGrid(0.05, -1.5, -1.5, data)
+    near = plan_views(grid, Pose2D(), P)  # the blind ring is passable (never seeable)
+    rc = near._rc(0.33, 0.01)
+    assert rc is not None and np.isfinite(near.travel_s[rc])
+    unseen = np.array([[0.325 + 0.05 * i, 0.025 * j] for i in range(3) for j in range(-9, 10)])
+    plan = plan_views(grid, Pose2D(), P, unseen=unseen)
+    assert not np.isfinite(plan.travel_s[rc])

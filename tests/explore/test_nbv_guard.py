@@ -103,3 +103,19 @@ def test_a_gap_the_planner_chose_is_entered_down_to_its_clearance() -> None:
     tight = np.array([[0.03, 0.18], [0.03, -0.18]])  # 0.36 m: the robot does not fit
     g.memory.scans.add(0.5, tight)
     assert g.steer(obs, grid, none, Twist(0.1, 0.0), 0.5, 1.2, 0.0, 0.21).linear_x == 0.0
+
+
+def test_unknown_cells_no_beam_crossed_are_the_unseen_ones() -> None:
+    from mazebot.seen_memory import SeenMemory
+
+    grid = _free_grid()
+    grid.data[45:55, 52:56] = -1  # unknown cells 0.1-0.3 m ahead
+    g = _guard(np.zeros((0, 2)))
+    assert len(g.unseen_near(grid, Pose2D(), Pose2D(), 0.4)) == 0  # no seen layer: none
+    g.memory.seen = SeenMemory(30.0, 6.0, 0.05, 3.0, 1)
+    unseen = g.unseen_near(grid, Pose2D(), Pose2D(), 0.4)
+    assert len(unseen) == 40 and np.all(unseen[:, 0] > 0.1)
+    # a beam crossed the lower half a moment ago (odometry frame = map frame here)
+    g.memory.seen.seen_t[55:60, 62:66] = 0.5  # raster of 120 cells, origin -3 m
+    left = g.unseen_near(grid, Pose2D(), Pose2D(), 0.4)
+    assert len(left) == 20 and np.all(left[:, 1] > 0.0)

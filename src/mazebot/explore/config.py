@@ -122,7 +122,6 @@ class NbvConfig(BaseModel):
     slow_mps: float = Field(0.10, gt=0, description="speed asked for near obstacles, m/s")
     turn_radps: float = Field(1.6, gt=0, description="turn-in-place rate, rad/s")
     look_radps: float = Field(1.6, gt=0, description="rotation rate of a look around, rad/s")
-    lethal_m: float = Field(0.20, gt=0, description="centre-to-obstacle distance never planned, m")
     tight_m: float = Field(0.23, gt=0, description="below this a cell is a squeeze, m")
     tight_cost: float = Field(4.0, ge=1, description="cost factor of a squeeze (only way in)")
     fast_m: float = Field(0.49, gt=0, description="centre clearance (known) for the top speed, m")
@@ -130,7 +129,7 @@ class NbvConfig(BaseModel):
         0.49, gt=0, description="centre clearance from unknown cells for the top speed, m"
     )
     comfort_m: float = Field(0.42, gt=0, description="routes prefer this centre clearance, m")
-    comfort_penalty: float = Field(1.5, ge=0, description="extra cost fraction at lethal_m")
+    comfort_penalty: float = Field(1.5, ge=0, description="extra cost fraction at the lethal edge")
     view_range_m: float = Field(4.0, gt=0, description="range counted for information gain, m")
     view_step_m: float = Field(0.2, gt=0, description="lattice of candidate viewpoints, m")
     rays: int = Field(72, ge=8, description="rays per candidate viewpoint")
@@ -161,6 +160,11 @@ class NbvConfig(BaseModel):
     goal_tolerance_m: float = Field(0.15, gt=0, description="goal reached within, m")
     progress_timeout_s: float = Field(10.0, gt=0, description="no progress → goal penalised, s")
     penalty_radius_m: float = Field(0.3, gt=0, description="penalised area around a failed goal")
+    refusal_hold_s: float = Field(
+        240.0,
+        ge=0,
+        description="a place that refused twice is planned round this long (at most), s",
+    )
     penalty_s: float = Field(40.0, gt=0, description="how long a failed goal scores a tenth, s")
     backup_s: float = Field(1.0, gt=0, description="backing off after a bump, s")
     pin_window_s: float = Field(

@@ -46,9 +46,11 @@ from mazebot.explore.nbv_escape import escape_heading, occupied_near
 from mazebot.explore.nbv_guard import ArcGuard
 from mazebot.explore.nbv_looks import LookLedger
 from mazebot.explore.nbv_plan import PlanParams, View, ViewPlan, plan_views
+from mazebot.explore.nbv_refusals import RefusalLedger
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Observation, Twist, wrap_angle
 from mazebot.obstacle_memory import ObstacleMemory
+from mazebot.safety_config import SafetyConfig
 from mazebot.sections import LaserConfig, RobotConfig
 
 
@@ -100,14 +102,23 @@ class NbvExplorer:
     name: ClassVar[str] = "nbv"
 
     def __init__(
-        self, config: NbvConfig, robot: RobotConfig, laser: LaserConfig, rng: np.random.Generator
+        self,
+        config: NbvConfig,
+        robot: RobotConfig,
+        laser: LaserConfig,
+        rng: np.random.Generator,
+        pass_m: float = SafetyConfig().map_pass_m,
     ) -> None:
+        """`pass_m`: the map's one passability (`safety.map_pass_m`: the governor refuses
+        motion nearer to an occupied cell's centre): cells nearer are never planned through."""
         self.cfg = config
+        self.lethal_m = pass_m
         self.laser = laser
         # bumps remembered as obstacles (the one memory's bump layer), for a while: a contact
         # in a narrow gap must not close the way in for good
         self.contacts = BumpView(robot.radius_m, config.contact_memory_s)
         self.looks = LookLedger(config.dud_looks, config.dud_reveal_frac)
+        self.refusals = RefusalLedger(robot.radius_m, hold_s=config.refusal_hold_s)
         self.guard = ArcGuard(
             laser, config.guard_memory_s, 4, robot.radius_m + config.guard_edge_m,
             robot.radius_m, robot.radius_m + config.guard_map_edge_m,
@@ -123,7 +134,7 @@ class NbvExplorer:
     def reset(self, rng: np.random.Generator) -> None:
         c = self.cfg
         self.params = PlanParams(
-            lethal_m=c.lethal_m, tight_m=c.tight_m, tight_cost=c.tight_cost, fast_m=c.fast_m, fast_unknown_m=c.fast_unknown_m, comfort_m=c.comfort_m,
+            lethal_m=self.lethal_m, tight_m=c.tight_m, tight_cost=c.tight_cost, fast_m=c.fast_m, fast_unknown_m=c.fast_unknown_m, comfort_m=c.comfort_m,
             comfort_penalty=c.comfort_penalty, fast_mps=c.fast_mps, slow_mps=c.slow_mps,
             view_range_m=c.view_range_m, min_range_m=self.laser.range_min_m,
             view_step_m=c.view_step_m, rays=c.rays, look_s=c.look_s, blind_m=c.blind_m,
@@ -140,7 +151,10 @@ class NbvExplorer:
         self.next_plan_s = 0.0
         self.penalised: list[tuple[float, float, float, float]] = []  # x, y, radius, until
         self.contacts.reset()
+        self.refusals.reset()
         self.guard.reset()
+        self.retry: View | None = None  # a goal bumped on the way: re-planned round, kept
+        self.goal_bumps = 0  # bumps on the way to the goal held
         self.backup_until_s = -1.0
         self.last_bump: tuple[float, float, float] | None = None  # t, x, y of the last bump
         self.escape: tuple[float, float, float, float] | None = None  # yaw, x, y, until
@@ -157,7 +171,8 @@ class NbvExplorer:
         self.contacts.observe(obs, t_s)
         if any(obs.bumpers) and t_s >= self.backup_until_s:
             self.backup_until_s = t_s + c.backup_s
-            self._fail_goal(t_s, "bump")
+            self.refusals.press(obs.pose, obs.bumpers, grid, t_s)
+            self._bumped(t_s)
             if self._pinned(obs, t_s):
                 self.backup_until_s = t_s
                 self._start_escape(obs, grid, t_s)
@@ -201,18 +216,23 @@ class NbvExplorer:
         self.next_plan_s = t_s + c.replan_s
         self.penalised = [q for q in self.penalised if q[3] > t_s]
         pen = tuple((x, y, r) for x, y, r, _ in self.penalised)
-        plan = plan_views(grid, obs.pose, self.params, self.contacts.points(), pen, self.looks.dud)
+        bumps = self.contacts.points() + self.refusals.points(grid, t_s)
+        unseen = self.guard.unseen_near(grid, obs.pose, obs.odom.pose, c.blind_m)
+        plan = plan_views(grid, obs.pose, self.params, bumps, pen, self.looks.dud, unseen)
         self.plan = plan
         views = [v for v in plan.views if v.gain >= c.min_gain_cells]
-        if not views and len(self.contacts):
+        if not views and bumps:
             # nothing left but perhaps behind a contact: forget the contacts and look again
             self.contacts.forget(t_s)
-            plan = plan_views(grid, obs.pose, self.params, (), pen, self.looks.dud)
+            self.refusals.reset()
+            plan = plan_views(grid, obs.pose, self.params, (), pen, self.looks.dud, unseen)
             self.plan = plan
             views = [v for v in plan.views if v.gain >= c.min_gain_cells]
         if not views and self.looks.retry():
             # before "done": one more try at the cells the looks gave up on
-            plan = plan_views(grid, obs.pose, self.params, self.contacts.points(), pen)
+            plan = plan_views(
+                grid, obs.pose, self.params, self.contacts.points(), pen, None, unseen
+            )
             self.plan = plan
             views = [v for v in plan.views if v.gain >= c.min_gain_cells]
         if not views:
@@ -225,7 +245,17 @@ class NbvExplorer:
             return
         self.confirmed = False
         best = views[0]
-        if self.goal is not None and self.mode == "go":
+        retry, self.retry = self.retry, None
+        if retry is not None:
+            # bumped on the way: keep the goal when a route round the contact reaches it, and
+            # penalise it only when none does (corridors 4: a press five cells short of the goal
+            # sent the robot 130 s away and back)
+            held = plan.view_at(retry.x_m, retry.y_m, self.params)
+            if held is not None and held.gain >= c.min_gain_cells:
+                best = held
+            else:
+                self._penalise(retry, t_s)
+        elif self.goal is not None and self.mode == "go":
             # commit: the goal held is scored afresh (it may have left the best 40) and kept
             # unless another scores switch_gain times better
             held = plan.view_at(self.goal.x_m, self.goal.y_m, self.params)
@@ -249,6 +279,7 @@ class NbvExplorer:
         self.path = plan.path_to(best.x_m, best.y_m)
         if new:
             self.best_dist_m, self.progress_t_s = math.inf, t_s
+            self.goal_bumps = 0 if retry is None else self.goal_bumps
 
     def _arrive(
         self, obs: Observation, grid: OccupancyGrid, plan: ViewPlan, view: View, t_s: float
@@ -298,7 +329,7 @@ class NbvExplorer:
         tight = c_now < c.comfort_m
         ahead = np.flatnonzero(d[k:] >= (0.2 if tight else c.lookahead_m))
         j = k + int(ahead[0]) if len(ahead) else len(pts) - 1
-        tx, ty = pts[clear_chord(plan, p.x_m, p.y_m, pts, k, j, c_now, c.lethal_m)]
+        tx, ty = pts[clear_chord(plan, p.x_m, p.y_m, pts, k, j, c_now, self.lethal_m)]
         err = wrap_angle(math.atan2(ty - p.y_m, tx - p.x_m) - p.yaw_rad)
         if abs(err) > (c.tight_turn_rad if tight else 0.6):
             return Twist(0.0, math.copysign(c.turn_radps, err))
@@ -364,13 +395,25 @@ class NbvExplorer:
             obs, grid, self.contacts.array(), Twist(c.slow_mps, 1.5 * err), 0.5, c.turn_radps, err
         )
 
-    def _fail_goal(self, t_s: float, why: str) -> None:
+    def _bumped(self, t_s: float) -> None:
+        """A bump on the way: re-plan round the contact and keep the goal if a route reaches
+        it (`_replan`); the second bump on the way to the same goal penalises it."""
+        self.goal_bumps += 1
+        if self.goal is not None and self.goal_bumps < 2:
+            self.dropped, self.retry = "bump: re-planned round", self.goal
+            self.goal, self.path, self.mode = None, [], "plan"
+            self.next_plan_s = t_s
+        else:
+            self._fail_goal(t_s, "bump")
+
+    def _penalise(self, view: View, t_s: float) -> None:
         c = self.cfg
+        self.penalised.append((view.x_m, view.y_m, c.penalty_radius_m, t_s + c.penalty_s))
+
+    def _fail_goal(self, t_s: float, why: str) -> None:
         self.dropped = why
         if self.goal is not None:
-            self.penalised.append(
-                (self.goal.x_m, self.goal.y_m, c.penalty_radius_m, t_s + c.penalty_s)
-            )
+            self._penalise(self.goal, t_s)
         self.goal, self.path, self.mode = None, [], "plan"
         self.next_plan_s = t_s
 

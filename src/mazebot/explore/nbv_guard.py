@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from mazebot.mapping.grid import OccupancyGrid
+from mazebot.mapping.grid import UNKNOWN, OccupancyGrid
 from mazebot.msgs import Observation, Pose2D, Twist
 from mazebot.obstacle_memory import (
     GridQuery,
@@ -90,6 +90,41 @@ class ArcGuard:
         live = np.isfinite(sm.pts[:, 0]) & (sm.t >= self.t_s - self.horizon_s)
         pts = np.concatenate([sm.pts[live], self.now]) - (pose.x_m, pose.y_m)
         return pts[np.hypot(pts[:, 0], pts[:, 1]) < reach_m]
+
+    def unseen_near(
+        self, grid: OccupancyGrid, map_pose: Pose2D, odom_pose: Pose2D, reach_m: float
+    ) -> np.ndarray:
+        """World centres (map frame, shape (n, 2)) of the map's unknown cells within `reach_m`
+        of the robot that no beam crossed, and the disc did not cover, within the obstacle
+        memory's seen horizon (`mazebot.seen_memory`): what may hide a wall's face beside the
+        60° view or inside the Kinect's minimum range. None counted without a seen layer."""
+        sv = self.memory.seen
+        if sv.horizon_s <= 0 or reach_m <= 0:
+            return np.zeros((0, 2))
+        res = grid.resolution_m
+        r0 = max(int((map_pose.y_m - reach_m - grid.origin_y_m) // res), 0)
+        r1 = min(int((map_pose.y_m + reach_m - grid.origin_y_m) // res) + 1, grid.height)
+        c0 = max(int((map_pose.x_m - reach_m - grid.origin_x_m) // res), 0)
+        c1 = min(int((map_pose.x_m + reach_m - grid.origin_x_m) // res) + 1, grid.width)
+        if r0 >= r1 or c0 >= c1:
+            return np.zeros((0, 2))
+        rr, cc = np.nonzero(grid.data[r0:r1, c0:c1] == UNKNOWN)
+        x = grid.origin_x_m + (cc + c0 + 0.5) * res
+        y = grid.origin_y_m + (rr + r0 + 0.5) * res
+        near = np.hypot(x - map_pose.x_m, y - map_pose.y_m) < reach_m
+        x, y = x[near], y[near]
+        # map -> odometry frame, as `ObstacleMemory.nearest_obstacle_along`
+        rot = odom_pose.yaw_rad - map_pose.yaw_rad
+        c, sn = math.cos(rot), math.sin(rot)
+        ox = c * (x - map_pose.x_m) - sn * (y - map_pose.y_m) + odom_pose.x_m
+        oy = sn * (x - map_pose.x_m) + c * (y - map_pose.y_m) + odom_pose.y_m
+        n = sv.seen_t.shape[0]
+        col = np.floor((ox - sv.origin_m) / sv.resolution_m).astype(np.int64)
+        row = np.floor((oy - sv.origin_m) / sv.resolution_m).astype(np.int64)
+        on = (row >= 0) & (row < n) & (col >= 0) & (col < n)
+        seen = np.zeros(len(x), dtype=bool)
+        seen[on] = sv.seen_t[row[on], col[on]] >= self.t_s - sv.horizon_s
+        return np.column_stack([x[~seen], y[~seen]])
 
     def nearest_m(self, pose: Pose2D, length_m: float, curvature_per_m: float) -> float:
         """The least centre distance to a remembered or current return along an arc (odometry

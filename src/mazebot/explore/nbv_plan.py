@@ -233,11 +233,14 @@ def plan_views(
     bumps: tuple[tuple[float, float], ...] = (),
     penalised: tuple[tuple[float, float, float], ...] = (),
     dud: np.ndarray | None = None,
+    unseen: np.ndarray | None = None,
 ) -> ViewPlan:
     """See the module docstring. `penalised`: (x, y, radius) areas whose views score a tenth
     (goals that failed recently: tried again later, from elsewhere, never dropped for good).
     `dud`: world centres (n, 2) of unknown cells that looks promised and did not reveal: rays
-    pass them, the gain does not count them."""
+    pass them, the gain does not count them. `unseen`: world centres (n, 2) of unknown cells
+    that no beam crossed lately (`ArcGuard.unseen_near`): not passable even in the blind ring
+    (what the sensor never had in view may hold a wall's face)."""
     res = grid.resolution_m
     rr, rc = (int(v) for v in grid.world_to_cell(np.array(pose.x_m), np.array(pose.y_m)))
     margin = int(math.ceil(p.fast_m / res)) + 2
@@ -256,7 +259,13 @@ def plan_views(
     ys = (np.arange(r0, r1) + 0.5) * res + grid.origin_y_m
     xs = (np.arange(c0, c1) + 0.5) * res + grid.origin_x_m
     d_robot = np.hypot(xs[None, :] - pose.x_m, ys[:, None] - pose.y_m)
-    passable = (clearance >= p.lethal_m) & ((data == FREE) | (unknown & (d_robot < p.blind_m)))
+    blind = unknown & (d_robot < p.blind_m)
+    if unseen is not None and len(unseen):
+        ur = np.floor((unseen[:, 1] - grid.origin_y_m) / res).astype(np.int64) - r0
+        uc = np.floor((unseen[:, 0] - grid.origin_x_m) / res).astype(np.int64) - c0
+        ok = (ur >= 0) & (ur < blind.shape[0]) & (uc >= 0) & (uc < blind.shape[1])
+        blind[ur[ok], uc[ok]] = False
+    passable = (clearance >= p.lethal_m) & ((data == FREE) | blind)
     fast = (clearance >= p.fast_m) & (unk_m >= p.fast_unknown_m)
     per_m = np.where(fast, 1.0 / p.fast_mps, 1.0 / p.slow_mps)
     squeeze = np.clip((p.comfort_m - clearance) / max(p.comfort_m - p.lethal_m, 1e-6), 0.0, 1.0)
