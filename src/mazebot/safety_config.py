@@ -34,9 +34,13 @@ class SafetyConfig(BaseModel):
         "never overshoots a command; a right wheel k× faster drives (1 + k)/2 × it)",
     )
     contact_margin_m: float = Field(
-        0.03,
+        0.01,
         ge=0,
-        description="no motion that would bring the edge this near a remembered obstacle, m",
+        description=(
+            "no motion that would bring the edge this near a remembered return or contact, m "
+            "(the nearest of many noisy returns reads 2-3 cm short already: with 0.03 gaps "
+            "under ≈ 0.47 m were refused)"
+        ),
     )
     map_pass_m: float = Field(
         0.20,

@@ -217,7 +217,8 @@ class NbvExplorer:
         self.penalised = [q for q in self.penalised if q[3] > t_s]
         pen = tuple((x, y, r) for x, y, r, _ in self.penalised)
         bumps = self.contacts.points() + self.refusals.points(grid, t_s)
-        unseen = self.guard.unseen_near(grid, obs.pose, obs.odom.pose, c.blind_m)
+        reach = c.blind_m + self.lethal_m  # the cells that bear on the blind ring's passability
+        unseen = self.guard.unseen_near(grid, obs.pose, obs.odom.pose, reach)
         plan = plan_views(grid, obs.pose, self.params, bumps, pen, self.looks.dud, unseen)
         self.plan = plan
         views = [v for v in plan.views if v.gain >= c.min_gain_cells]

@@ -239,8 +239,9 @@ def plan_views(
     (goals that failed recently: tried again later, from elsewhere, never dropped for good).
     `dud`: world centres (n, 2) of unknown cells that looks promised and did not reveal: rays
     pass them, the gain does not count them. `unseen`: world centres (n, 2) of unknown cells
-    that no beam crossed lately (`ArcGuard.unseen_near`): not passable even in the blind ring
-    (what the sensor never had in view may hold a wall's face)."""
+    that no beam crossed lately (`ArcGuard.unseen_near`): no route comes nearer to them than
+    `lethal_m`, in the blind ring too (what the sensor never had in view may hold a wall's
+    face)."""
     res = grid.resolution_m
     rr, rc = (int(v) for v in grid.world_to_cell(np.array(pose.x_m), np.array(pose.y_m)))
     margin = int(math.ceil(p.fast_m / res)) + 2
@@ -259,13 +260,15 @@ def plan_views(
     ys = (np.arange(r0, r1) + 0.5) * res + grid.origin_y_m
     xs = (np.arange(c0, c1) + 0.5) * res + grid.origin_x_m
     d_robot = np.hypot(xs[None, :] - pose.x_m, ys[:, None] - pose.y_m)
-    blind = unknown & (d_robot < p.blind_m)
+    passable = (clearance >= p.lethal_m) & ((data == FREE) | (unknown & (d_robot < p.blind_m)))
     if unseen is not None and len(unseen):
+        # never-seen cells keep the lethal distance, as occupied ones do
         ur = np.floor((unseen[:, 1] - grid.origin_y_m) / res).astype(np.int64) - r0
         uc = np.floor((unseen[:, 0] - grid.origin_x_m) / res).astype(np.int64) - c0
-        ok = (ur >= 0) & (ur < blind.shape[0]) & (uc >= 0) & (uc < blind.shape[1])
-        blind[ur[ok], uc[ok]] = False
-    passable = (clearance >= p.lethal_m) & ((data == FREE) | blind)
+        ok = (ur >= 0) & (ur < data.shape[0]) & (uc >= 0) & (uc < data.shape[1])
+        hidden = np.zeros(data.shape, dtype=bool)
+        hidden[ur[ok], uc[ok]] = True
+        passable &= ndimage.distance_transform_edt(~hidden) * res >= p.lethal_m
     fast = (clearance >= p.fast_m) & (unk_m >= p.fast_unknown_m)
     per_m = np.where(fast, 1.0 / p.fast_mps, 1.0 / p.slow_mps)
     squeeze = np.clip((p.comfort_m - clearance) / max(p.comfort_m - p.lethal_m, 1e-6), 0.0, 1.0)
