@@ -89,3 +89,25 @@ def test_too_few_returns_in_view_are_not_judged() -> None:
     few = np.full(CFG.laser.beams, np.nan)
     few[:40] = 1.0  # 10 judged beams at stride 4
     assert sc.update(scan_from_config(CFG.laser, 0.1, few), Pose2D()) is None
+
+
+def test_points_where_the_last_scan_had_a_burst_are_not_judged() -> None:
+    # turning through a +inf burst over half of the last scan (dropout, random maze 7,
+    # seed 1 read it as a 1.2 m move): only points where it had returns count
+    rng, sc = np.random.default_rng(5), continuity()
+    was = Pose2D(0.0, 0.0, 0.3)
+    burst = np.array(corner_scan(was, rng).ranges)
+    burst[:330] = np.inf  # half of it
+    sc.update(scan_from_config(CFG.laser, 0.0, burst), was)
+    now = Pose2D(0.0, 0.0, 0.15)  # turned right, into where the burst was
+    r = sc.update(corner_scan(now, rng, 0.1), now)
+    assert r is not None and r < RC.jump_residual_m / 3
+
+
+def test_a_last_scan_with_too_few_returns_is_no_reference() -> None:
+    # facing a wall under range_min (all NaN) but one beam: nothing to compare with
+    rng, sc = np.random.default_rng(6), continuity()
+    few = np.full(CFG.laser.beams, np.nan)
+    few[0] = 3.6
+    sc.update(scan_from_config(CFG.laser, 0.0, few), Pose2D())
+    assert sc.update(corner_scan(Pose2D(), rng, 0.1), Pose2D()) is None

@@ -7,7 +7,9 @@ speed toward a wall its map placed 0.16 m too far. Two consecutive scans need no
 points of the new one, moved into the frame of the last one by the odometry between them,
 must lie on the last one's points (the same walls, 0.1 s apart). `ScanContinuity.update`
 returns the median distance of the new scan's points to the nearest of the last scan's, over
-the points that fall inside the last scan's field of view and range (what it could have seen);
+the points that fall inside the last scan's field of view and range, within 1° of a direction
+it had a return in (what it could have seen: not across a NaN/inf burst it had — dropout,
+random maze 7, seed 1: a turn through a +inf burst over 31 % of the beams read as a 1.2 m move);
 the brain treats a median over `recovery.jump_residual_m` as a pose it has lost.
 
 What it cannot see: a shift along the only walls in view (a corridor seen end-on-less). What it
@@ -27,6 +29,7 @@ import numpy as np
 from mazebot.msgs import LaserScan, Pose2D
 
 FOV_MARGIN_RAD = math.radians(2.0)  # points this near the last scan's edge are not judged
+RETURN_GAP_RAD = math.radians(1.0)  # ... nor those this far from every return it had
 
 
 def scan_points(scan: LaserScan, stride: int, mount_x_m: float) -> tuple[np.ndarray, float, float]:
@@ -52,8 +55,9 @@ def residual_m(
 ) -> float | None:
     """Median distance from the points `cur` (base frame now), moved by `moved` (now in the
     frame of the last scan), to the nearest of `prev`; over those inside the last scan's field
-    of view `fov` and range. None with fewer than `min_points` of them."""
-    if len(prev) == 0 or len(cur) < min_points:
+    of view `fov` and range, near a direction it had a return in. None with fewer than
+    `min_points` of them, or of `prev` (a scan mostly NaN says too little to compare with)."""
+    if len(prev) < min_points or len(cur) < min_points:
         return None
     c, s = math.cos(moved.yaw_rad), math.sin(moved.yaw_rad)
     x = moved.x_m + c * cur[:, 0] - s * cur[:, 1]
@@ -65,6 +69,10 @@ def residual_m(
         & (bearing < fov[1] - FOV_MARGIN_RAD)
         & (dist < range_max_m)
     )
+    # and where the last scan had a return (not across a NaN/inf burst it had)
+    seen = np.sort(np.arctan2(prev[:, 1], prev[:, 0] - mount_x_m))
+    j = np.clip(np.searchsorted(seen, bearing), 1, len(seen) - 1)
+    inside &= np.minimum(np.abs(seen[j] - bearing), np.abs(bearing - seen[j - 1])) <= RETURN_GAP_RAD
     if int(inside.sum()) < min_points:
         return None
     px, py = prev[:, 0], prev[:, 1]
