@@ -61,7 +61,9 @@ def test_points_the_scan_sees_past_are_forgotten(range_m: float, kept: int) -> N
     layer.add(Pose2D(), (False, True, False), 0.0)
     scan = scan_from_config(cfg.laser, 1.0, np.full(cfg.laser.beams, range_m))
     layer.forget_seen_through(scan, Pose2D(-0.5, 0.0, 0.0))
-    assert len(layer) == kept
+    assert len(layer.array(PRESSED)) == kept  # the governor forgets them
+    assert len(layer.map_array(SHOWN)) == kept  # a strategy's view that forgets too
+    assert len(layer.map_array(SHOWN, seen_through=True)) == 3  # one that keeps them
 
 
 def test_points_outside_the_view_are_kept() -> None:
@@ -100,7 +102,7 @@ def test_a_tick_is_folded_once_and_unpressed_scans_forget_what_they_see_through(
     layer.observe(turned, turned, press, press, far, True, 2.0)  # pressed: nothing forgotten
     assert len(layer) == 6
     layer.observe(back, back, (False,) * 3, (False,) * 3, far, True, 3.0)
-    assert len(layer) == 3  # those 0.5 m ahead were seen through; those behind not
+    assert len(layer.array(PRESSED)) == 3  # those 0.5 m ahead were seen through; behind not
 
 
 def test_a_new_map_forgets_the_map_frame_copies_the_governors_stay() -> None:

@@ -20,8 +20,9 @@ short of a contact, `mazebot.safety`). A plain press is both.
 
 The bumper geometry is here once (`BUMPER_SPANS_RAD`, `contact_points`). Retention: the newest
 `max_points` of each kind, none older than `horizon_s`; a contact a later scan sees through by
-more than `SEEN_THROUGH_M` (a stuck bumper's phantom) is forgotten. The per-strategy
-parameters (max age, max points, what a strategy chose to forget) are query parameters
+more than `SEEN_THROUGH_M` (a stuck bumper's phantom) is forgotten by the governor and
+flagged for the strategies. The per-strategy parameters (max age, max points, whether a point
+seen through still counts, what a strategy chose to forget) are query parameters
 (`mazebot.explore.bumps.BumpView`). Pure: no I/O, no clock.
 """
 
@@ -45,6 +46,8 @@ CONTACT_OUT_M = 0.02  # contact points this far outside the robot's edge
 SEEN_THROUGH_M = 0.3  # a return this far beyond a contact point: nothing is there
 PRESSED = 1  # a bumper closed (the governor's contacts)
 SHOWN = 2  # the strategy was shown the press (the strategies' contacts)
+SEEN_THROUGH = 4  # a flag: a later scan saw past the point (kept only for who asks for it)
+_KINDS = PRESSED | SHOWN
 
 Bumpers = tuple[bool, bool, bool]
 
@@ -79,7 +82,7 @@ class ContactLayer:
         self._mxy = np.zeros((0, 2))  # map frame, at the tick of contact
         self._t = np.zeros(0)
         self._kind = np.zeros(0, dtype=np.uint8)
-        self._cache: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._cache: dict[tuple[int, bool], tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         self.version = 0  # stepped on every change (callers may cache what they derive)
         self._folded_t_s = -math.inf
 
@@ -145,45 +148,50 @@ class ContactLayer:
             over = idx[: max(len(idx) - self.max_points, 0)]
             old = np.concatenate([over, idx[~young[idx]]]).astype(np.int64)
             self._kind[old] &= np.uint8(~bit & 0xFF)
-        self._select(self._kind > 0)
+        self._select((self._kind & _KINDS) > 0)
 
     def _select(self, keep: np.ndarray) -> None:
         self._xy, self._mxy, self._t = self._xy[keep], self._mxy[keep], self._t[keep]
         self._kind = self._kind[keep]
         self._changed()
 
-    def _of(self, kind: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        if kind not in self._cache:
+    def _of(self, kind: int, seen_through: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        key = (kind, seen_through)
+        if key not in self._cache:
             m = (self._kind & kind) > 0
-            self._cache[kind] = (self._xy[m], self._mxy[m], self._t[m])
-        return self._cache[kind]
+            if not seen_through:
+                m &= (self._kind & SEEN_THROUGH) == 0
+            self._cache[key] = (self._xy[m], self._mxy[m], self._t[m])
+        return self._cache[key]
 
     def points(self, kind: int = PRESSED) -> tuple[tuple[float, float], ...]:
         """The contact points of `kind` (x, y; odometry frame), oldest first."""
         return tuple((float(x), float(y)) for x, y in self.array(kind))
 
-    def array(self, kind: int = PRESSED) -> np.ndarray:
+    def array(self, kind: int = PRESSED, seen_through: bool = False) -> np.ndarray:
         """The contact points of `kind`, odometry frame, shape (n, 2), oldest first (do not
-        modify: it is kept)."""
-        return self._of(kind)[0]
+        modify: it is kept); those a scan saw through only with `seen_through`."""
+        return self._of(kind, seen_through)[0]
 
-    def map_array(self, kind: int = SHOWN) -> np.ndarray:
+    def map_array(self, kind: int = SHOWN, seen_through: bool = False) -> np.ndarray:
         """As `array`, in the map frame of the tick of contact."""
-        return self._of(kind)[1]
+        return self._of(kind, seen_through)[1]
 
-    def times(self, kind: int = PRESSED) -> np.ndarray:
+    def times(self, kind: int = PRESSED, seen_through: bool = False) -> np.ndarray:
         """When each contact point of `kind` was remembered, s (as `array`'s rows)."""
-        return self._of(kind)[2]
+        return self._of(kind, seen_through)[2]
 
     def new_map(self) -> None:
         """The map was replaced: the map-frame copies are meaningless. The strategies' points
         are forgotten; the governor's stay (odometry frame)."""
         self._kind = self._kind & np.uint8(~SHOWN & 0xFF)
-        self._select(self._kind > 0)
+        self._select((self._kind & _KINDS) > 0)
 
     def forget_seen_through(self, scan: LaserScan, pose: Pose2D) -> None:
-        """Drop contact points the scan (taken at `pose`, odometry frame) sees past by more
-        than `SEEN_THROUGH_M` (a stuck bumper's phantom contacts: nothing is there)."""
+        """Forget contact points the scan (taken at `pose`, odometry frame) sees past by more
+        than `SEEN_THROUGH_M` (a stuck bumper's phantom contacts: nothing is there): the
+        governor's at once, the strategies' are flagged `SEEN_THROUGH` (a strategy's view
+        says whether it still counts them: `nbv` and `wall` do, as their own lists did)."""
         if not len(self._t):
             return
         b = self._xy
@@ -194,6 +202,7 @@ class ContactLayer:
         inside = (i >= 0) & (i < len(scan.ranges))
         r = np.full(len(b), np.nan)
         r[inside] = np.asarray(scan.ranges)[i[inside].astype(np.int64)]
-        keep = ~(np.isfinite(r) & (r > d + SEEN_THROUGH_M))
-        if not keep.all():
-            self._select(keep)
+        past = np.isfinite(r) & (r > d + SEEN_THROUGH_M)
+        if past.any():
+            self._kind[past] = (self._kind[past] & np.uint8(SHOWN)) | np.uint8(SEEN_THROUGH)
+            self._select((self._kind & _KINDS) > 0)

@@ -4,7 +4,8 @@
 list of their own: each holds a `BumpView`, which queries the contact layer that the Brain's
 governor keeps (handed over with `use_memory`), in the map frame the strategies plan in, with
 the strategy's own parameters — the max age (`nbv` 60 s, `wall` 120 s, `explore_lite` for
-good), the max points (`wall` 50) and what the strategy chose to forget (`forget`: `nbv` drops
+good), the max points (`wall` 50), whether a contact a later scan saw past still counts
+(`explore_lite` no, `nbv` and `wall` yes) and what the strategy chose to forget (`forget`: `nbv` drops
 its contacts when nothing is left to see but behind them; a `reset`, as the Brain's restart
 after a re-localisation or a new map, forgets the contacts felt before). Stepped outside a
 Brain (no memory handed), the view keeps a layer of its own and folds the observed bumpers in
@@ -22,8 +23,16 @@ from mazebot.obstacle_memory import SHOWN, ContactLayer, ObstacleMemory
 
 
 class BumpView:
-    def __init__(self, radius_m: float, max_age_s: float = math.inf, max_points: int = 200):
+    def __init__(
+        self,
+        radius_m: float,
+        max_age_s: float = math.inf,
+        max_points: int = 200,
+        seen_through: bool = True,
+    ) -> None:
+        """`seen_through`: whether contacts a later scan saw past still count."""
         self.radius_m = radius_m
+        self.seen_through = seen_through
         self.max_age_s = max_age_s
         self.max_points = max_points
         self.layer = ContactLayer(radius_m)
@@ -64,9 +73,9 @@ class BumpView:
         it since its last `forget`/`reset`, younger than its max age, its newest max points."""
         key = (self.layer.version, self.t_s, -math.inf if self.since_s is None else self.since_s)
         if key != self._key:
-            t = self.layer.times(SHOWN)
+            t = self.layer.times(SHOWN, self.seen_through)
             keep = np.flatnonzero((t >= key[2]) & (self.t_s - t < self.max_age_s))
-            self._pts = self.layer.map_array(SHOWN)[keep[-self.max_points :]]
+            self._pts = self.layer.map_array(SHOWN, self.seen_through)[keep[-self.max_points :]]
             self._key = key
         return self._pts
 

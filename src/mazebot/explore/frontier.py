@@ -55,7 +55,7 @@ class FrontierExplorer:
     ) -> None:
         self.cfg = config
         # bumps remembered as obstacles (the one memory's bump layer), for good
-        self.contacts = BumpView(robot.radius_m)
+        self.contacts = BumpView(robot.radius_m, seen_through=False)
         self.reset(rng)
 
     def use_memory(self, memory: ObstacleMemory) -> None:
