@@ -8,6 +8,7 @@ Skips by name when Ray is not installed (`pip install 'mazebot[ray]'`).
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -74,7 +75,8 @@ def test_a_head_of_our_own_runs_its_workers_at_the_drivers_priority(head: Any) -
     p = subprocess.run([sys.executable, "-c", PROBE], env={**head.env, "PROBE_ADDRESS": head.address},
                        capture_output=True, text=True, timeout=120)  # fmt: skip
     assert p.returncode == 0, p.stderr
-    assert p.stdout.strip().splitlines()[-1] == "[0, 0, 0, 0]", p.stdout
+    ours = os.nice(0)  # the head started from this process, at its priority (0 unless niced)
+    assert p.stdout.strip().splitlines()[-1] == str([ours] * 4), p.stdout
 
 
 def test_ray_local_starts_a_private_cluster_with_the_same_rows(tmp_path: Path) -> None:
