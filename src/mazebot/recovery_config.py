@@ -25,11 +25,11 @@ class RecoveryConfig(BaseModel):
         0.35, gt=0, le=1, description="share of contradicting returns that makes the pose suspect"
     )
     trust_suspect_mixed_frac: float = Field(
-        0.25,
+        0.15,
         gt=0,
         le=1,
-        description="…or this share contradicting either way (on mapped free space or seen "
-        "through mapped walls) with at least trust_suspect_mixed_on_free of them on free space",
+        description="…or this share of the judged returns seen through mapped walls, with at "
+        "least trust_suspect_mixed_on_free of those on mapped cells on free space",
     )
     trust_suspect_mixed_on_free: float = Field(
         0.08, ge=0, le=1, description="the on-free share that mixed evidence needs"

@@ -161,3 +161,19 @@ def test_few_returns_on_free_space_with_many_seen_through_walls_make_the_pose_su
     assert rep.state == "lost" and "seen through walls" in rep.reason
     # a scan that fits the map clears it
     assert trust.update(2.1, wall_scan(2.1, 2.02), Pose2D(), grid).state == "doubt"
+
+
+def test_returns_on_free_space_below_the_bar_without_walls_seen_through_are_only_doubt() -> None:
+    # random maze 17, fault-free: 28 % on mapped free space at a right pose (a map wrong there),
+    # nothing seen through a wall — mixed evidence needs the walls seen through
+    c = CFG.laser
+    a = c.angle_min_rad + c.angle_increment_rad * np.arange(c.beams)
+    x_end = np.full(c.beams, 2.02)
+    x_end[: 28 * c.beams // 100] = 1.4
+    scan = scan_from_config(c, 0.0, (x_end - MOUNT) / np.cos(a))
+    v = judge_scan(scan, Pose2D(), MOUNT, room(), RC)
+    assert RC.trust_suspect_mixed_on_free < v.on_free_share < RC.trust_suspect_frac
+    assert v.through == 0
+    trust = MapTrust(RC, MOUNT)
+    for t in np.arange(0.0, 2 * RC.trust_lost_s, 0.1):
+        assert trust.update(float(t), scan, Pose2D(), room()).state == "doubt"

@@ -24,11 +24,13 @@ Two verdicts on two strengths of evidence:
 - *suspect* → *lost* (expensive: re-localise or a new map, `mazebot.brain`): on the stronger
   evidence — a scan with at least `trust_min_returns` returns on mapped cells and an *on free*
   share ≥ `trust_suspect_frac`, or mixed evidence: an *on free* share ≥
-  `trust_suspect_mixed_on_free` with returns of either kind ≥ `trust_suspect_mixed_frac` (a
-  kidnap to a place whose view half fits the map: random maze 2's second kidnap gave 10–20 %
-  on free, 31–42 % either way for 6 s; fault-free runs stay under 7 % either way), makes the
-  pose *suspect*; suspect for `trust_lost_s` of robot time: *lost*. The first scan under half
-  both thresholds clears it. Walls seen through alone never make it suspect (fault-free maps
+  `trust_suspect_mixed_on_free` with returns *through a wall* ≥ `trust_suspect_mixed_frac` of
+  the judged ones (a kidnap to a place whose view half fits the map: random maze 2's second
+  kidnap gave 10–20 % on free and 20–25 % through walls for 6 s; fault-free runs stay under
+  4 % through walls; on free space alone 28 % at a right pose was seen in random maze 17, so
+  the lower on-free bar needs the walls seen through), makes the pose *suspect*; suspect for
+  `trust_lost_s` of robot time: *lost*. The first scan under half both thresholds clears it.
+  Walls seen through alone never make it suspect (fault-free maps
   are fat at wall ends).
 
 Pure: time arrives with each call.
@@ -72,6 +74,10 @@ class ScanVerdict:
     def contradicting(self) -> int:
         """Returns contradicting the map in either way (a beam counts once)."""
         return self.on_free + self.through
+
+    @property
+    def through_share(self) -> float:
+        return self.through / self.judged_any if self.judged_any else 0.0
 
     @property
     def doubt_share(self) -> float:
@@ -198,7 +204,7 @@ def _suspicious(v: ScanVerdict, c: RecoveryConfig, scale: float) -> bool:
         return True
     return (
         on_free >= scale * c.trust_suspect_mixed_on_free
-        and v.doubt_share >= scale * c.trust_suspect_mixed_frac
+        and v.through_share >= scale * c.trust_suspect_mixed_frac
     )
 
 
