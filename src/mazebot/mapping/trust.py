@@ -26,12 +26,12 @@ Two verdicts on two strengths of evidence:
   share ≥ `trust_suspect_frac`, or mixed evidence: an *on free* share ≥
   `trust_suspect_mixed_on_free` with returns *through a wall* ≥ `trust_suspect_mixed_frac` of
   the judged ones (a kidnap to a place whose view half fits the map: random maze 2's second
-  kidnap gave 10–20 % on free and 20–25 % through walls for 6 s; fault-free runs stay under
-  4 % through walls; on free space alone 28 % at a right pose was seen in random maze 17, so
-  the lower on-free bar needs the walls seen through), makes the pose *suspect*; suspect for
-  `trust_lost_s` of robot time: *lost*. The first scan under half both thresholds clears it.
-  Walls seen through alone never make it suspect (fault-free maps
-  are fat at wall ends).
+  kidnap gave 10–20 % on free and 20–25 % through walls for 6 s; fault-free runs stay under 5 %
+  through walls over 2 s, 10 % in a scan; on free space alone, 28 % at a right pose was seen
+  in random maze 17, so the lower on-free bar needs the walls seen through), makes the pose
+  *suspect*; suspect for `trust_lost_s` of robot time: *lost*. The first scan under half both
+  thresholds clears it. Walls seen through alone never make it suspect (fault-free maps are
+  fat at wall ends).
 
 Pure: time arrives with each call.
 """
