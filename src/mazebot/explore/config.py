@@ -120,8 +120,8 @@ class NbvConfig(BaseModel):
 
     fast_mps: float = Field(0.25, gt=0, description="speed asked for where the rule allows, m/s")
     slow_mps: float = Field(0.10, gt=0, description="speed asked for near obstacles, m/s")
-    turn_radps: float = Field(1.6, gt=0, description="turn-in-place rate, rad/s")
-    look_radps: float = Field(1.6, gt=0, description="rotation rate of a look around, rad/s")
+    turn_radps: float = Field(1.2, gt=0, description="turn-in-place rate, rad/s")
+    look_radps: float = Field(1.2, gt=0, description="rotation rate of a look around, rad/s")
     tight_m: float = Field(0.23, gt=0, description="below this a cell is a squeeze, m")
     tight_cost: float = Field(4.0, ge=1, description="cost factor of a squeeze (only way in)")
     fast_m: float = Field(0.49, gt=0, description="centre clearance (known) for the top speed, m")
