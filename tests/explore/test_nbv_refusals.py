@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from mazebot.explore.config import NbvConfig
 from mazebot.explore.nbv_refusals import RefusalLedger
 from mazebot.mapping.grid import OCCUPIED, UNKNOWN, OccupancyGrid
 from mazebot.msgs import Pose2D
@@ -11,12 +12,18 @@ from mazebot.msgs import Pose2D
 CENTRE = (False, True, False)
 
 
+def _ledger() -> RefusalLedger:
+    c = NbvConfig()
+    return RefusalLedger(0.178, c.refusal_same_m, c.refusal_apart_s, c.refusal_hold_s,
+                         c.refusal_window_m, c.refusal_changed_cells)  # fmt: skip
+
+
 def _grid() -> OccupancyGrid:
     return OccupancyGrid(0.05, -2.5, -2.5, np.zeros((100, 100), np.int8))
 
 
 def test_a_press_where_an_earlier_attempt_was_pressed_is_held() -> None:
-    led, g = RefusalLedger(0.178), _grid()
+    led, g = _ledger(), _grid()
     assert not led.press(Pose2D(0.0, 0.0, 0.0), CENTRE, g, 10.0)
     assert led.points(g, 11.0) == ()  # one press: the contacts alone plan round it
     # the same attempt pressing again (within apart_s) is not a second attempt
@@ -32,7 +39,7 @@ def test_a_press_where_an_earlier_attempt_was_pressed_is_held() -> None:
 
 
 def test_held_points_go_when_the_map_round_them_changes() -> None:
-    led, g = RefusalLedger(0.178), _grid()
+    led, g = _ledger(), _grid()
     led.press(Pose2D(), CENTRE, g, 0.0)
     led.press(Pose2D(), CENTRE, g, 60.0)
     assert len(led) == 1

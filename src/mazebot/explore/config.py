@@ -165,6 +165,18 @@ class NbvConfig(BaseModel):
         ge=0,
         description="a place that refused twice is planned round this long (at most), s",
     )
+    refusal_same_m: float = Field(
+        0.15, gt=0, description="… 'the same place': a press this near an earlier one, m"
+    )
+    refusal_apart_s: float = Field(
+        5.0, ge=0, description="… 'another attempt': more than this after the earlier press, s"
+    )
+    refusal_window_m: float = Field(
+        0.6, gt=0, description="… held until the map changes in a square of this side, m"
+    )
+    refusal_changed_cells: int = Field(
+        6, ge=1, description="… by this many cells turning known or changing class"
+    )
     penalty_s: float = Field(40.0, gt=0, description="how long a failed goal scores a tenth, s")
     backup_s: float = Field(1.0, gt=0, description="backing off after a bump, s")
     pin_window_s: float = Field(

@@ -118,7 +118,10 @@ class NbvExplorer:
         # in a narrow gap must not close the way in for good
         self.contacts = BumpView(robot.radius_m, config.contact_memory_s)
         self.looks = LookLedger(config.dud_looks, config.dud_reveal_frac)
-        self.refusals = RefusalLedger(robot.radius_m, hold_s=config.refusal_hold_s)
+        self.refusals = RefusalLedger(
+            robot.radius_m, config.refusal_same_m, config.refusal_apart_s,
+            config.refusal_hold_s, config.refusal_window_m, config.refusal_changed_cells,
+        )  # fmt: skip
         self.guard = ArcGuard(
             laser, config.guard_memory_s, 4, robot.radius_m + config.guard_edge_m,
             robot.radius_m, robot.radius_m + config.guard_map_edge_m,

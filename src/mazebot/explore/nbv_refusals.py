@@ -56,12 +56,13 @@ class RefusalLedger:
     def __init__(
         self,
         radius_m: float,
-        same_m: float = 0.15,
-        apart_s: float = 5.0,
-        hold_s: float = 240.0,
-        window_m: float = 0.6,
-        changed_cells: int = 6,
+        same_m: float,
+        apart_s: float,
+        hold_s: float,
+        window_m: float,
+        changed_cells: int,
     ) -> None:
+        """The thresholds are `NbvConfig`'s `refusal_*` fields (their one home)."""
         self.radius_m, self.same_m, self.apart_s = radius_m, same_m, apart_s
         self.hold_s, self.half_m, self.changed_cells = hold_s, window_m / 2, changed_cells
         self.reset()
