@@ -143,7 +143,8 @@ class Brain:
         if fixed.fault is not None and self._odom_fault is None:
             self._odom_fault = fixed.fault
         odom = fixed.odom
-        jump = None if scan is None else self.continuity.update(scan, odom.pose)
+        check = scan is not None and self.config.recovery.scan_jump
+        jump = self.continuity.update(scan, odom.pose) if check else None  # type: ignore[arg-type]
         if self.reloc.active:  # the map is frozen while the turn gathers its scans
             if scan is not None:
                 self.reloc.add(scan, odom.pose)

@@ -55,6 +55,11 @@ class RecoveryConfig(BaseModel):
     trust_doubt_hold_s: float = Field(
         2.0, ge=0, description="doubt lasts this long after the last doubtful scan, s"
     )
+    scan_jump: bool = Field(
+        True,
+        description="judge each scan against the last one moved by the odometry (off where the "
+        "two are not paired at one instant, as in the ROS node)",
+    )
     jump_residual_m: float = Field(
         0.06,
         gt=0,

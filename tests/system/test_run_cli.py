@@ -78,6 +78,9 @@ def test_ctrl_c_still_writes_everything(tmp_path: Path) -> None:
         [*MAZEBOT, "run", "--seed", "2", "--realtime", "--out", str(out), "--quiet"],
         cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
         env={**os.environ, "PYTHONUNBUFFERED": "1"},
+        # as from a terminal: a suite started in the background (`make test &`, nohup) hands
+        # its children SIGINT ignored, and Python then installs no Ctrl-C handler at all
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )  # fmt: skip
     # wait for the first tick (the recorder's part file), not a fixed time: set-up takes longer
     # on a loaded machine, and Ctrl-C before the run starts is a plain exit 130

@@ -172,7 +172,12 @@ class ExplorerNode:
             return mount
 
     def _make_brain(self, mount: Pose2D) -> Brain:
-        config = with_overrides(self.config, {"laser.mount_x_m": mount.x_m}, "tf")
+        # each scan is paired with the newest odometry, not the odometry at the scan's stamp:
+        # while turning the two differ by up to a tick, which the scan-to-scan check
+        # (`mapping.scan_jump`) would read as the robot being moved (a bag played on a busy
+        # machine: a new map at every turn), so it is off here until the pairing is by stamp
+        overrides = {"laser.mount_x_m": mount.x_m, "recovery.scan_jump": False}
+        config = with_overrides(self.config, overrides, "tf")
         return Brain(config, self.s.strategy, self.s.mapper, self.s.seed)
 
     # -- the tick --------------------------------------------------------------------------
