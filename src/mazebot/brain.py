@@ -143,8 +143,8 @@ class Brain:
         if fixed.fault is not None and self._odom_fault is None:
             self._odom_fault = fixed.fault
         odom = fixed.odom
-        check = scan is not None and self.config.recovery.scan_jump
-        jump = self.continuity.update(scan, odom.pose) if check else None  # type: ignore[arg-type]
+        off = scan is None or not self.config.recovery.scan_jump
+        jump = None if off else self.continuity.update(scan, odom.pose)
         if self.reloc.active:  # the map is frozen while the turn gathers its scans
             if scan is not None:
                 self.reloc.add(scan, odom.pose)
