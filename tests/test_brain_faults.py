@@ -132,3 +132,49 @@ def test_a_small_kidnap_the_map_check_misses_is_seen_by_the_next_scan(tmp_path: 
     assert all(active for t, active in ticks if t >= 3.05)  # from the first scan after it
     # without the check (a residual no scan reaches) the same kidnap goes unnoticed that long
     assert not any(active for _, active in run(**{"recovery.jump_residual_m": 100.0}))
+
+
+SECOND_KIDNAP = "  - {kind: kidnap, at_s: 19, distance_m: 0.5, direction_deg: 90, turn_deg: -15}\n"
+
+
+def _moved_during_the_turn(tmp_path: Path, second: str, **overrides: object) -> Episode:
+    """Random maze 2, seed 2: kidnapped at 12 s (0.8 m back), the pose is lost and the robot
+    turns to re-localise; 7 s into that turn comes the `second` fault. With a second kidnap
+    (0.5 m aside) before the restart (main 9784c17) the turn went on, matched scans of two
+    places and was refused as ambiguous (0.42 against 0.44; its best pose 0.47 m off): a new
+    map at 22.9 s."""
+    f = tmp_path / "kidnap2.yaml"
+    f.write_text(
+        "version: 1\nfaults:\n"
+        "  - {kind: kidnap, at_s: 12, distance_m: 0.8, direction_deg: 180, turn_deg: 25}\n" + second
+    )
+    cfg = with_overrides(MazebotConfig(), {"faults.file": str(f), **overrides})
+    ep = Episode(RunSpec(resolve_world(None, 2), cfg, "nbv", "slam", seed=2, time_s=36.0))
+    while ep.t_s < 36.0 - 1e-9 and not ep.done:
+        ep.step()
+    return ep
+
+
+def test_a_kidnap_during_the_re_localisation_turn_starts_the_turn_again(tmp_path: Path) -> None:
+    ep = _moved_during_the_turn(tmp_path, SECOND_KIDNAP)
+    r = ep.brain.relocalisations[0]
+    assert 12.0 <= r["started_s"] <= 12.3  # lost at the first kidnap's next scan
+    (again,) = r["restarts"]  # the second kidnap's next scan: the turn began again there
+    assert 19.0 <= again["t_s"] <= 19.3 and "the scan moved" in again["reason"]
+    assert r["accepted"] and r["turned_deg"] >= 355.0 and r["t_s"] > again["t_s"] + 10.0
+    assert r["error_m"] < 0.1 and r["error_deg"] < 3.0  # re-localised where it now is
+    assert ep.brain.maps_lost == [] and ep.brain.reloc_restarts == 1
+    # no restart allowed: the moved turn ends the attempt at once, the map is lost
+    old = _moved_during_the_turn(tmp_path, SECOND_KIDNAP, **{"recovery.reloc_max_restarts": 0})
+    r = old.brain.relocalisations[0]
+    assert not r["accepted"] and "after 0 restart(s)" in r["reason"]
+    assert 19.0 <= r["t_s"] <= 19.3 and len(old.brain.maps_lost) == 1
+
+
+def test_an_odometry_jump_during_the_turn_does_not_restart_it(tmp_path: Path) -> None:
+    # the repair re-anchors the odometry: the turn's scans stay connected, the turn goes on
+    jump = "  - {kind: odom_jump, at_s: 19, dx_m: 0.6, dy_m: -0.3, dyaw_deg: 40}\n"
+    ep = _moved_during_the_turn(tmp_path, jump)
+    r = ep.brain.relocalisations[0]
+    assert r["restarts"] == [] and r["accepted"] and r["t_s"] < 25.0
+    assert r["error_m"] < 0.1 and ep.brain.maps_lost == []

@@ -125,3 +125,39 @@ def test_the_turn_ends_when_complete_or_blocked() -> None:
     assert r.command().angular_z == CFG.recovery.reloc_turn_radps and not r.gathered(11.0)
     limit = 2 * math.radians(CFG.recovery.reloc_turn_deg) / CFG.recovery.reloc_turn_radps + 2
     assert r.gathered(10.0 + limit)
+
+
+def test_a_restarted_turn_forgets_the_scans_of_the_place_it_was_moved_from() -> None:
+    grid = GroundTruth(DISTINCT, START).as_grid()
+    first, now = Pose2D(1.9, 1.3, 0.4), Pose2D(2.6, 2.3, 1.0)  # world poses, 1.2 m apart
+    believed = START.inverse().compose(first)  # the estimate when the pose was lost
+    r = Relocaliser(CFG.recovery, CFG.laser.mount_x_m)
+    odom0 = Pose2D(3.0, -1.0, 0.7)
+    r.start(5.0, odom0, believed, grid)
+    for odom, scan in turn(DISTINCT, first, odom0)[:25]:  # most of a turn, then moved
+        r.add(scan, odom)
+    odom1 = odom0.compose(Pose2D(0.0, 0.0, 1.3))  # odometry saw only the turning
+    r.restart(9.0, odom1, "moved")
+    assert r.active and r.started_s == 9.0 and r.lost_s == 5.0 and r.turned_rad == 0.0
+    assert not r.gathered(9.0 + 5.0)  # the turn's clock starts again
+    scans = turn(DISTINCT, now, odom1)
+    for odom, scan in scans:
+        r.add(scan, odom)
+    res = r.solve(scans[-1][0])
+    assert res.accepted, res.reason
+    err = res.pose.relative_to(START.inverse().compose(now))
+    assert math.hypot(err.x_m, err.y_m) < 0.05 and abs(err.yaw_rad) < math.radians(2.0)
+    assert [x["t_s"] for x in r.restarts] == [9.0]
+
+
+def test_moved_more_often_than_allowed_the_attempt_fails_without_a_search() -> None:
+    r = Relocaliser(CFG.recovery, CFG.laser.mount_x_m)
+    r.start(0.0, Pose2D(), Pose2D(), GroundTruth(DISTINCT, START).as_grid())
+    for k in range(CFG.recovery.reloc_max_restarts):
+        r.restart(1.0 + k, Pose2D(), "moved")
+        assert not r.gathered(1.0 + k)
+    r.restart(9.0, Pose2D(), "odometry: jumped")
+    assert r.gathered(9.0)
+    res = r.solve(Pose2D())
+    assert not res.accepted and "odometry: jumped" in res.reason
+    assert len(r.restarts) == CFG.recovery.reloc_max_restarts + 1

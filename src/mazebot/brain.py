@@ -17,8 +17,9 @@ odometry that jumped or was reset is re-anchored before anything uses it
 (`mazebot.odometry_repair`); every scan is checked against the map at the predicted pose
 before the mapper folds it in (`mazebot.mapping.trust`), and when the map is lost the brain
 first tries to re-localise in it (`mazebot.relocalise`: a turn in place, a global search of
-its scans against the frozen map; `relocalisations` records every attempt); only when that
-fails does it say the map is lost (`maps_lost`), start a new map and restart the strategy.
+its scans against the frozen map, the turn started again when the scan check says the robot
+was moved during it; `relocalisations` records every attempt with its restarts); only when
+that fails does it say the map is lost (`maps_lost`), start a new map and restart the strategy.
 """
 
 from __future__ import annotations
@@ -137,6 +138,26 @@ class Brain:
         """The mapper's map version, stepped by MAP_EPOCH for each new map after a lost one."""
         return len(self.maps_lost) * MAP_EPOCH + int(self.mapper.map_version)
 
+    @property
+    def reloc_restarts(self) -> int:
+        """Re-localisation turns started again so far, the turn under way included."""
+        done = sum(len(r.get("restarts", ())) for r in self.relocalisations)
+        return done + (len(self.reloc.restarts) if self.reloc.active else 0)
+
+    def relocalisation_record(self, t_s: float) -> list[dict[str, Any]]:
+        """Every attempt so far, with the one whose turn is still under way at `t_s` (a run
+        that ends during the turn) as tried, not accepted."""
+        if not self.reloc.active:
+            return list(self.relocalisations)
+        r = self.reloc
+        under_way = {
+            "t_s": round(t_s, 3), "started_s": round(r.lost_s, 3), "lost": self._lost_reason,
+            "accepted": False, "unfinished": True, "turned_deg": round(math.degrees(r.turned_rad), 1),
+            "reason": "the run ended during the re-localisation turn",
+            "restarts": list(r.restarts),
+        }  # fmt: skip
+        return [*self.relocalisations, under_way]
+
     def sense(self, odom: Odometry, scan: LaserScan | None, truth: Pose2D | None = None) -> Pose2D:
         """Fold in the latest odometry and, if one arrived, a scan; returns the pose estimate."""
         fixed = self.repair.update(odom)
@@ -146,6 +167,9 @@ class Brain:
         off = scan is None or not self.config.recovery.scan_jump
         jump = None if off else self.continuity.update(scan, odom.pose)
         if self.reloc.active:  # the map is frozen while the turn gathers its scans
+            moved = self._moved_during_turn(jump, fixed.fault)
+            if moved is not None:  # its scans so far were taken at another place: turn again
+                self.reloc.restart(odom.stamp_s, odom.pose, moved)
             if scan is not None:
                 self.reloc.add(scan, odom.pose)
                 self.scan, self._scan_is_new = self.nan_bursts.filter(scan, odom.pose), True
@@ -174,14 +198,28 @@ class Brain:
             self.scan, self._scan_is_new = self.nan_bursts.filter(scan, odom.pose), True
         return self.pose
 
+    def _moved_during_turn(self, jump: float | None, odom_fault: str | None) -> str | None:
+        """Why the re-localisation turn must start again (None: it need not): the scan did not
+        continue the last one. An odometry jump the repair re-anchored leaves the turn's scans
+        connected — the scan check judges the repair, as it judges every step — so it restarts
+        the turn only with the scan check off (soak settings, random 1–10, seed 23, 60 s:
+        restarting on every odometry jump spent the 3 restarts on the jumps at 28.6, 29.9 and
+        31.0 s and lost 8 maps of 10)."""
+        if jump is not None and jump > self.config.recovery.jump_residual_m:
+            return f"the scan moved {jump:.2f} m from the last one with the odometry still"
+        if odom_fault is not None and not self.config.recovery.scan_jump:
+            return f"odometry: {odom_fault}"
+        return None
+
     def _relocalise(self, t_s: float, reason: str) -> str | None:
         """End the gathering turn: move the mapper to the pose found, or lose the map (its
         reason returned)."""
         assert self.odom is not None
         res = self.reloc.solve(self.odom.pose)
         self.relocalisations.append(
-            {"t_s": round(t_s, 3), "started_s": round(self.reloc.started_s, 3), "lost": reason}
+            {"t_s": round(t_s, 3), "started_s": round(self.reloc.lost_s, 3), "lost": reason}
             | res.as_dict()
+            | {"restarts": list(self.reloc.restarts)}
         )
         if not res.accepted:
             lost = f"{reason}; re-localisation failed ({res.reason})"
@@ -248,7 +286,8 @@ class Brain:
         self._scan_is_new = False
         if self.reloc.active:
             turned = round(math.degrees(self.reloc.turned_rad))
-            out = StrategyOutput(self.reloc.command(), "scanning", {"relocalising_deg": turned})
+            tel = {"relocalising_deg": turned, "restarts": len(self.reloc.restarts)}
+            out = StrategyOutput(self.reloc.command(), "scanning", tel)
         elif command is not None:
             out = StrategyOutput(command, "exploring")
         elif self.strategy is not None:

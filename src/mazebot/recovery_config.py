@@ -1,7 +1,7 @@
 """The `recovery:` config section: how the brain notices faults it must not trust, and recovers.
 
-Owned by `mazebot.odometry_repair`, `mazebot.mapping.trust` and the governor's fault rules
-(`mazebot.safety`).
+Owned by `mazebot.odometry_repair`, `mazebot.mapping.trust`, `mazebot.relocalise` and the
+governor's fault rules (`mazebot.safety`).
 """
 
 from __future__ import annotations
@@ -57,8 +57,8 @@ class RecoveryConfig(BaseModel):
     )
     scan_jump: bool = Field(
         True,
-        description="judge each scan against the last one moved by the odometry (off where the "
-        "two are not paired at one instant, as in the ROS node)",
+        description="judge each scan against the last one moved by the odometry (off only where "
+        "scans and odometry are not paired at one instant; the ROS node pairs them by stamp)",
     )
     jump_residual_m: float = Field(
         0.06,
@@ -89,6 +89,12 @@ class RecoveryConfig(BaseModel):
     )
     reloc_turn_radps: float = Field(
         0.6, gt=0, description="yaw rate of that turn, rad/s (the Kinect sees 60° at a time)"
+    )
+    reloc_max_restarts: int = Field(
+        3,
+        ge=0,
+        description="moved again during the turn (the scan check fires; with it off, an "
+        "odometry jump): start it again from there at most this often, then the attempt fails",
     )
     reloc_window_m: float = Field(
         1.5, gt=0, description="search this far around the pose the map was lost at, m"

@@ -20,8 +20,14 @@ walls, not its free space); the best is polished to sub-cell precision. The pose
 - the best peak farther than 0.3 m or 15° from it scores under `reloc_max_ambiguity` of it,
 - at most `reloc_max_contradicting` of the points land on mapped free space away from walls.
 
-Otherwise the result says why not, and the brain starts a new map as before. Pure: no clock,
-no randomness, no I/O.
+Otherwise the result says why not, and the brain starts a new map as before.
+
+Moved again during the turn (a second kidnap: the brain's scan-to-scan check fires; an
+odometry jump only with that check off, as the repair keeps the odometry connected), the scans gathered so far were taken at two places that the
+odometry does not connect, so `restart` throws them away and begins the turn again where the
+robot now is, the search window still centred on where the map was lost (carried on by the
+odometry); after `recovery.reloc_max_restarts` restarts of one turn the next move ends it as a
+failed attempt. Pure: no clock, no randomness, no I/O.
 """
 
 from __future__ import annotations
@@ -91,11 +97,29 @@ class Relocaliser:
         self._ys: list[np.ndarray] = []
         self._turned = 0.0
         self._last_yaw: float | None = None
+        self.lost_s = 0.0  # when this attempt began (its first turn)
+        self.restarts: list[dict[str, Any]] = []  # {"t_s", "reason"} per restarted turn
+        self._exhausted = ""  # why the attempt ends without a search (moved too often)
 
     def start(self, t_s: float, odom_pose: Pose2D, estimate: Pose2D, grid: OccupancyGrid) -> None:
         """Begin gathering: `estimate` is the (doubted) map pose at odometry `odom_pose`."""
-        self.active, self.started_s = True, t_s
+        self.active, self.started_s, self.lost_s = True, t_s, t_s
         self._anchor, self._lost_at, self._grid = odom_pose, estimate, grid
+        self._xs, self._ys = [], []
+        self._turned, self._last_yaw = 0.0, None
+        self.restarts, self._exhausted = [], ""
+
+    def restart(self, t_s: float, odom_pose: Pose2D, reason: str) -> None:
+        """Moved during the turn (`reason`): forget its scans and turn again from `odom_pose`,
+        the window's centre carried there by the odometry. Past `reloc_max_restarts` the
+        attempt is over instead: `gathered` says so and `solve` rejects it."""
+        self.restarts.append({"t_s": round(t_s, 3), "reason": reason})
+        if len(self.restarts) > self.config.reloc_max_restarts:
+            n = self.config.reloc_max_restarts
+            self._exhausted = f"moved during the turn after {n} restart(s) of it (last: {reason})"
+            return
+        self._lost_at = self._lost_at.compose(odom_pose.relative_to(self._anchor))
+        self._anchor, self.started_s = odom_pose, t_s
         self._xs, self._ys = [], []
         self._turned, self._last_yaw = 0.0, None
 
@@ -104,10 +128,12 @@ class Relocaliser:
         return self._turned
 
     def gathered(self, t_s: float) -> bool:
-        """The turn is complete, or it has taken twice as long as it should (blocked)."""
+        """The turn is complete, or it has taken twice as long as it should (blocked), or it
+        was restarted too often."""
         c = self.config
         goal = math.radians(c.reloc_turn_deg)
-        return self._turned >= goal or t_s - self.started_s >= 2.0 * goal / c.reloc_turn_radps + 2.0
+        late = t_s - self.started_s >= 2.0 * goal / c.reloc_turn_radps + 2.0
+        return self._turned >= goal or late or bool(self._exhausted)
 
     def command(self) -> Twist:
         return Twist(0.0, self.config.reloc_turn_radps)
@@ -143,6 +169,8 @@ class Relocaliser:
 
         if grid is None:
             return reject("no map to re-localise in")
+        if self._exhausted:
+            return reject(self._exhausted)
         occupied = grid.data >= OCCUPIED // 2
         if int(occupied.sum()) < MIN_WALL_CELLS:
             return reject("the map holds too few walls")

@@ -220,12 +220,14 @@ class Episode:
         )
 
     def _extra(self, brain: str) -> dict[str, Any]:
-        relocs = self.brain.relocalisations
-        if self.faults is None and not self.brain.maps_lost and not relocs:
+        relocs, restarts = self.brain.relocalisations, self.brain.reloc_restarts
+        if self.faults is None and not self.brain.maps_lost and not relocs and not restarts:
             return {}
         out: dict[str, Any] = {"brain": brain, "maps_lost": len(self.brain.maps_lost)}
         if relocs:
             out["relocalised"] = f"{sum(1 for r in relocs if r['accepted'])} of {len(relocs)}"
+        if restarts:  # moved again during a re-localisation turn: it began again
+            out["reloc_restarts"] = restarts
         if self.faults is not None:
             out["faults"] = self.faults.telemetry()
         return out
@@ -273,7 +275,7 @@ class Episode:
                 None if f is None else f.schedule.as_list(),
                 [] if f is None else f.log,
                 self.brain.maps_lost,
-                self.brain.relocalisations,
+                self.brain.relocalisation_record(self.t_s),
             )
         )
         measures["distance_m"] = measures.pop("distance_m")  # last, as run.json always had it
@@ -290,7 +292,8 @@ class Episode:
         )
 
     def _fault_record(self) -> dict[str, Any]:
-        if self.faults is None and not self.brain.maps_lost and not self.brain.relocalisations:
+        relocs = self.brain.relocalisation_record(self.t_s)
+        if self.faults is None and not self.brain.maps_lost and not relocs:
             return {}
         f = self.faults
         return {
@@ -298,7 +301,7 @@ class Episode:
             "schedule": [] if f is None else f.schedule.as_list(),
             "log": [] if f is None else f.log,
             "maps_lost": self.brain.maps_lost,
-            "relocalisations": self.brain.relocalisations,
+            "relocalisations": relocs,
         }
 
 

@@ -69,11 +69,11 @@ def test_the_recovery_measures_come_from_the_record() -> None:
     traj[t >= 12.0, col("actual_v_mps")] = 0.1  # moves 2 s after the fault's end
     schedule = [{"kind": "dropout", "start_s": 5.0, "duration_s": 5.0}]
     log = [{"phase": "start"}, {"phase": "end"}]
-    relocs = [{"accepted": True}, {"accepted": False}]
+    relocs = [{"accepted": True, "restarts": [{"t_s": 3.0}, {"t_s": 4.0}]}, {"accepted": False}]
     m = recovery_measures(traj, 30.0, schedule, log, [{"t_s": 1.0}], relocs)
     assert m == {
-        "maps_lost": 1, "relocalisations": 2, "relocalised": 1, "faults_injected": 1,
-        "fault_recoveries": 1, "fault_recovery_max_s": 2.0,
+        "maps_lost": 1, "relocalisations": 2, "relocalised": 1, "reloc_restarts": 2,
+        "faults_injected": 1, "fault_recoveries": 1, "fault_recovery_max_s": 2.0,
     }  # fmt: skip
     none = recovery_measures(traj, 30.0, None, [], [], [])
     assert none["faults_injected"] == 0 and none["fault_recovery_max_s"] is None

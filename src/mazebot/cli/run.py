@@ -164,10 +164,12 @@ def execute(
             starts = sum(1 for n in f["log"] if n["phase"] == "start")
             console.print(f"faults {f['preset']}: {starts} injected (run.json 'faults' lists them)")
         for r in f.get("relocalisations", []):
+            n = len(r.get("restarts", ()))
+            again = f", the turn started again {n}× (moved during it)" if n else ""
             if r["accepted"]:
                 console.print(
                     f"pose lost at {r['started_s']:.1f} s, re-localised in the same map at "
-                    f"{r['t_s']:.1f} s ({r['reason'].removeprefix('re-localised: ')})"
+                    f"{r['t_s']:.1f} s ({r['reason'].removeprefix('re-localised: ')}{again})"
                 )
         for lost in f.get("maps_lost", []):
             console.print(

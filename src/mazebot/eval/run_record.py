@@ -90,6 +90,7 @@ def recovery_measures(
         "maps_lost": len(maps_lost),
         "relocalisations": len(relocalisations),
         "relocalised": sum(1 for r in relocalisations if r["accepted"]),
+        "reloc_restarts": sum(len(r.get("restarts", ())) for r in relocalisations),
     }
     traj = np.asarray(trajectory, dtype=np.float64).reshape(-1, len(TRAJECTORY_COLUMNS))
     if schedule is None or len(traj) == 0:
