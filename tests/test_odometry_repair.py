@@ -51,3 +51,13 @@ def test_a_long_gap_between_messages_allows_a_longer_step() -> None:
     rep = OdometryRepair(0.7, 3.14)
     rep.update(Odometry(0.0, Pose2D()))
     assert rep.update(Odometry(1.0, Pose2D(0.6, 0.0, 0.0))).fault is None  # 0.6 m in 1 s
+
+
+def test_a_message_older_than_the_last_is_judged_over_the_time_between_them() -> None:
+    # the ROS node: the newest odometry (t 1.0), then the odometry at a late scan's stamp (0.8)
+    rep = OdometryRepair(0.7, 3.14)
+    rep.update(Odometry(0.0, Pose2D()))
+    rep.update(Odometry(1.0, Pose2D(0.3, 0.0, 1.2)))
+    back = rep.update(Odometry(0.8, Pose2D(0.24, 0.0, 0.96)))  # 0.2 s back at 0.3 m/s, 1.2 rad/s
+    assert back.fault is None and back.odom.pose == Pose2D(0.24, 0.0, 0.96)
+    assert rep.update(Odometry(0.7, Pose2D(0.9, 0.0, 0.9))).fault is not None  # 0.66 m in 0.1 s

@@ -5,7 +5,9 @@ strategy and the governor's scan memory — and, on the message where it happene
 to repair it. A step that the base cannot have made since the previous message (more than
 `max_linear_mps` · Δt + `slack_m`, or a turn beyond `max_angular_radps` · Δt + `slack_rad`) is
 a jump: the repaired odometry then continues from its previous pose by the motion the base's
-own twist reports for Δt, and keeps the new offset for every later message. A message that is
+own twist reports for Δt, and keeps the new offset for every later message. A message older
+than the previous one (the ROS node senses each scan with the odometry at its stamp,
+`mazebot.ros.odom_at_stamp`, then the newest) is judged by the same bound over |Δt|. A message that is
 not finite is replaced by the previous repaired pose. Pure; time arrives with the messages.
 """
 
@@ -48,15 +50,15 @@ class OdometryRepair:
         fault = None
         prev = self._raw
         if prev is not None and self._out is not None:
-            dt = max(odom.stamp_s - prev.stamp_s, 0.0)
+            dt = abs(odom.stamp_s - prev.stamp_s)  # older than the last (a scan's, ROS): back
             step_m = math.hypot(p.x_m - prev.pose.x_m, p.y_m - prev.pose.y_m)
             turn = abs(wrap_angle(p.yaw_rad - prev.pose.yaw_rad))
             if (
                 step_m > self.max_linear_mps * dt + self.slack_m
                 or turn > self.max_angular_radps * dt + self.slack_rad
             ):
-                tw = odom.twist
-                moved = self._out.compose(Pose2D(tw.linear_x * dt, 0.0, tw.angular_z * dt))
+                tw, back = odom.twist, odom.stamp_s - prev.stamp_s
+                moved = self._out.compose(Pose2D(tw.linear_x * back, 0.0, tw.angular_z * back))
                 self._fix = moved.compose(p.inverse())
                 self.repairs += 1
                 kind = "reset to zero" if math.hypot(p.x_m, p.y_m) < 1e-3 else "jumped"

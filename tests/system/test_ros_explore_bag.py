@@ -156,11 +156,20 @@ def test_bag_play_into_the_explorer_slam_and_a_fresh_odom_node(
     assert report["laser_mount"] == pytest.approx([-0.087, 0.0, 0.0])
     run_map = read_map(run_bag.parent / "run" / "map.yaml").data
     assert odom.shape == run_map.shape
-    known = (odom != -1) | (run_map != -1)
-    # the bag reproduces the run's map; rosbag play paces on the wall clock, so on a loaded
-    # machine the node can miss the last scans before SIGINT (0.966 seen): a wrong mount or
-    # frame gives far less
-    assert (odom[known] == run_map[known]).mean() > 0.95
+    both = (odom != -1) & (run_map != -1)
+    # the bag reproduces the run's map where both saw (1 cell of 3,690 differed, load 7); a
+    # wrong mount or frame gives far less. rosbag play paces on the wall clock, so on a loaded
+    # machine the node misses scans at the start and before SIGINT: it knows less (94 % of the
+    # run's known cells at load 7; "agreement over either's known cells 0.939")
+    assert (odom[both] == run_map[both]).mean() > 0.99
+    assert both.sum() > 0.85 * (run_map != -1).sum()
+    # each scan paired with the odometry at its stamp: with the scan-to-scan check on, turns
+    # played on a busy machine are no kidnaps (newest odometry: a new map, agreement 0.57)
+    for r in (report, json.loads((tmp_path / "slam_map" / "explore.json").read_text())):
+        assert r["maps_lost"] == [] and r["relocalisations"] == [], r
+        paired = r["scan_pairing"]
+        assert paired["interpolated"] + paired["nearest"] >= 0.8 * RUN_S / 0.1, r
+        assert sum(r["scans_dropped"].values()) <= 0.05 * RUN_S / 0.1, r
     assert "Traceback" not in procs.log("slam") + procs.log("odom")
 
 

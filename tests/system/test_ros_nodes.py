@@ -124,6 +124,10 @@ def test_explorer_drives_the_simulated_turtlebot_over_ros(roscore: dict, tmp_pat
     assert seen["silent_cmd"] > 10 and seen["silent_moving"] == 0
     assert seen["status"][-1] == "stale_odom"
     assert (tmp_path / "map" / "map.yaml").is_file()  # saved on shutdown
+    report = json.loads((tmp_path / "map" / "explore.json").read_text())
+    # scans paired with the odometry at their stamps: no false kidnap with the scan check on
+    assert report["maps_lost"] == [] and report["relocalisations"] == [], report
+    assert report["scan_pairing"]["interpolated"] > 100, report
 
 
 def test_bad_parameters_and_an_unwritable_map_dir_are_one_line(

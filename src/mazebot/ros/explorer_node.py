@@ -7,7 +7,11 @@ Out: see `mazebot.ros.outputs` — commands on `cmd_vel_mux/input/teleop`, `map 
 `map`, `map_metadata`, `dynamic_map`, `~status`, `~path`, `~frontiers`.
 
 Every `sim.dt_s` of ROS time (which follows `/use_sim_time`, e.g. `rosbag play --clock`) one tick
-runs the same `Brain` as the simulator (mapper → strategy → governor). Robot time is the ROS
+runs the same `Brain` as the simulator (mapper → strategy → governor). The newest scan is sensed
+with the odometry at its stamp (`mazebot.ros.odom_at_stamp`: interpolated in the last second of
+odometry; a scan whose odometry has not arrived waits a tick, one older than the history is
+dropped, both counted in `explore.json`), then the newest odometry, so the scan-to-scan check
+(`mapping.scan_jump`) runs here as in simulation. Robot time is the ROS
 clock since the first message's stamp, so a silent sensor shows as a stale one: the governor
 stops on stale scans, the node on odometry older than `safety.scan_timeout_s`. The laser's mount (`base → scan frame`) is read from tf
 once, at the first scan; without it after `~laser_wait` s the TurtleBot 2's mount is used, and
@@ -36,6 +40,7 @@ from mazebot.msgs import BumperEvent, LaserScan, Odometry, Pose2D
 from mazebot.ros import convert
 from mazebot.ros.env import import_ros, wait_for_master
 from mazebot.ros.kobuki import bumper_event_class
+from mazebot.ros.odom_at_stamp import WAIT, OdomHistory
 from mazebot.ros.outputs import Outputs
 from mazebot.ros.params import ExploreSettings
 
@@ -81,8 +86,12 @@ class ExplorerNode:
         self.t0_s: float | None = None
         self.odom: Odometry | None = None
         self.odom_stamp: Any = None
+        self.history = OdomHistory()  # each scan is paired with the odometry at its stamp
+        self.pairing = {"interpolated": 0, "nearest": 0, "waited": 0}  # scans, how paired
+        self.scans_dropped: dict[str, int] = {}  # scans never sensed, by reason
         self.frames = (settings.odom_frame or "odom", settings.base_frame or "base_footprint")
         self.scan: LaserScan | None = None
+        self.scan_waits = False  # the scan held waits for the odometry at its stamp
         self.first_scan_s: float | None = None
         self.bumpers = [False, False, False]
         self.map_odom = Pose2D()
@@ -117,6 +126,7 @@ class ExplorerNode:
     def _on_odom(self, msg: Any) -> None:
         with self.lock:
             self.odom = convert.odometry_from_ros(msg, self._t0(convert.stamp_s(msg.header)))
+            self.history.add(self.odom)
             self.odom_stamp = msg.header.stamp
             if not self.s.odom_frame and msg.header.frame_id:
                 self.frames = (msg.header.frame_id.lstrip("/"), self.frames[1])
@@ -125,7 +135,31 @@ class ExplorerNode:
 
     def _on_scan(self, msg: Any) -> None:
         with self.lock:
+            if self.scan is not None and self.scan_waits:
+                self._drop("no odometry at its stamp before the next scan")
             self.scan = convert.laserscan_from_ros(msg, self._t0(convert.stamp_s(msg.header)))
+            self.scan_waits = False
+
+    def _drop(self, reason: str) -> None:
+        self.scans_dropped[reason] = self.scans_dropped.get(reason, 0) + 1
+
+    def _pair(self, scan: LaserScan) -> Odometry | None:
+        """The odometry at the scan's stamp; None: it waits for that odometry (kept for the
+        next tick unless a newer scan comes first) or it is dropped (counted)."""
+        with self.lock:
+            p = self.history.at(scan.stamp_s)
+            if p.how == WAIT:
+                if self.scan is None:  # no newer scan since: it waits for the next tick
+                    self.scan, self.scan_waits = scan, True
+                    self.pairing["waited"] += 1
+                else:
+                    self._drop("no odometry at its stamp before the next scan")
+                return None
+            if p.odom is None:  # older than the odometry kept
+                self._drop(p.how)
+                return None
+            self.pairing[p.how] += 1
+            return p.odom
 
     def _on_bumper(self, msg: Any) -> None:
         ev = convert.bumper_from_ros(msg, 0.0)
@@ -172,11 +206,7 @@ class ExplorerNode:
             return mount
 
     def _make_brain(self, mount: Pose2D) -> Brain:
-        # each scan is paired with the newest odometry, not the odometry at the scan's stamp:
-        # while turning the two differ by up to a tick, which the scan-to-scan check
-        # (`mapping.scan_jump`) would read as the robot being moved (a bag played on a busy
-        # machine: a new map at every turn), so it is off here until the pairing is by stamp
-        overrides = {"laser.mount_x_m": mount.x_m, "recovery.scan_jump": False}
+        overrides = {"laser.mount_x_m": mount.x_m}
         config = with_overrides(self.config, overrides, "tf")
         return Brain(config, self.s.strategy, self.s.mapper, self.s.seed)
 
@@ -198,8 +228,6 @@ class ExplorerNode:
                     self.out.twist()
                     return
                 self.mount, self.brain = mount, self._make_brain(mount)
-            if scan is not None and self.mount is not None:
-                scan = convert.rotate_scan(scan, self.mount.yaw_rad)
             t_s = self.rospy.get_time() - (self.t0_s or 0.0)  # robot time by the ROS clock
             if self.s.time_limit > 0 and t_s >= self.s.time_limit:
                 self._end_locked("time")
@@ -209,7 +237,12 @@ class ExplorerNode:
                 return
             self.stale_odom = False
             t_work = time.perf_counter()
-            self.brain.sense(odom, scan)
+            at_scan = None if scan is None else self._pair(scan)  # (a waiting scan as it came)
+            if scan is not None and at_scan is not None:  # the scan at the odometry of its stamp
+                assert self.mount is not None
+                self.brain.sense(at_scan, convert.rotate_scan(scan, self.mount.yaw_rad))
+            if at_scan is None or odom.stamp_s > at_scan.stamp_s:  # then the newest odometry
+                self.brain.sense(odom, None)
             self.sense_ms.append(1e3 * (time.perf_counter() - t_work))
             if self.paused:
                 self.ticks_ms.append(1e3 * (time.perf_counter() - t_work))
@@ -311,8 +344,12 @@ class ExplorerNode:
             "tick_work": tick_stats(self.ticks_ms),
             "sense_work": tick_stats(self.sense_ms),
             "late_ticks": self.late_ticks,
+            "scan_pairing": self.pairing | {"out_of_order_odometry": self.history.out_of_order},
+            "scans_dropped": self.scans_dropped,
             "maps_lost": self.brain.maps_lost,
-            "relocalisations": self.brain.relocalisations,
+            "relocalisations": self.brain.relocalisation_record(
+                0.0 if odom is None else odom.stamp_s
+            ),
             "tick_work_ms": [round(v, 3) for v in self.ticks_ms],
         }
         atomic_write_text(d / "explore.json", json.dumps(report) + "\n")

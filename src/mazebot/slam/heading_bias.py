@@ -48,7 +48,7 @@ class HeadingBias:
             self._raw, self._out, self._t_s = raw, raw, t_s
             return raw
         d = raw.relative_to(self._raw)
-        dt = max(t_s - self._t_s, 0.0)
+        dt = t_s - self._t_s  # < 0 for odometry older than the last (the ROS node's scans)
         d = Pose2D(d.x_m, d.y_m, d.yaw_rad - self.rate_radps * dt)
         self._raw, self._t_s = raw, t_s
         self._out = self._out.compose(d)
