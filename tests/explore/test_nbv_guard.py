@@ -119,3 +119,74 @@ def test_unknown_cells_no_beam_crossed_are_the_unseen_ones() -> None:
     g.memory.seen.seen_t[55:60, 62:66] = 0.5  # raster of 120 cells, origin -3 m
     left = g.unseen_near(grid, Pose2D(), Pose2D(), 0.4)
     assert len(left) == 20 and np.all(left[:, 1] > 0.0)
+
+
+def _unseen_guard() -> ArcGuard:
+    from mazebot.seen_memory import SeenMemory
+
+    g = ArcGuard(LaserConfig(), 20.0, 4, R + 0.025, R, R + 0.005, 0.01)
+    g.memory.seen = SeenMemory(30.0, 6.0, 0.05, 3.0, 1)  # nothing seen yet
+    g.t_s = 1.0
+    return g
+
+
+def _unseen(g: ArcGuard, grid: OccupancyGrid) -> np.ndarray:
+    return g.unseen_near(grid, Pose2D(), Pose2D(), 0.5, looked=True)
+
+
+def test_no_arc_brings_the_centre_within_the_margin_of_never_seen_cells() -> None:
+    grid = _free_grid()
+    grid.data[54:61, 44:63] = -1  # unknown cells on the left, centres from y = 0.225 m
+    g = _unseen_guard()
+    need = R + 0.05 * math.sqrt(0.5) + 0.01  # the edge 1 cm off the cells' surface
+    want = Twist(0.2, 0.8)  # the arc bends toward them: its centre would come to ≈ 0.205 m
+    out = g.steer(_obs(), grid, np.zeros((0, 2)), want, 0.5, 2.0, 0.3)
+    assert out.linear_x == 0.2 and out.angular_z < 0.8
+    cells = _unseen(g, grid)
+    assert g.unseen_nearest_m(cells, Pose2D(), 0.1, 0.8 / 0.2) < need
+    assert g.unseen_nearest_m(cells, Pose2D(), 0.1, out.angular_z / 0.2) >= need
+    # the same cells crossed by a beam a moment ago hide nothing: the arc is left alone
+    g.memory.seen.seen_t[:] = 0.5
+    assert g.steer(_obs(), grid, np.zeros((0, 2)), want, 0.5, 2.0, 0.3) == want
+    # and without the unseen test (unseen_m 0) the map's unknown cells do not count
+    off = ArcGuard(LaserConfig(), 20.0, 4, R + 0.025, R, R + 0.005)
+    assert off.steer(_obs(), grid, np.zeros((0, 2)), want, 0.5, 2.0, 0.3) == want
+
+
+def _scan_obs(yaw_rad: float) -> Observation:
+    from mazebot.msgs import LaserScan
+
+    la = LaserConfig()
+    n = la.beams
+    scan = LaserScan(
+        1.0,
+        la.angle_min_rad,
+        la.angle_min_rad + (n - 1) * la.angle_increment_rad,
+        la.angle_increment_rad,
+        la.range_min_m,
+        la.range_max_m,
+        np.full(n, np.nan),
+    )  # fmt: skip  (every beam too near: no return)
+    pose = Pose2D(0.0, 0.0, yaw_rad)
+    return Observation(1.0, Odometry(1.0, pose), scan, True, (False,) * 3, pose)
+
+
+def test_refused_only_by_never_seen_cells_beside_the_view_it_turns_to_look() -> None:
+    grid = _free_grid()
+    grid.data[38:48, 52:62] = -1  # unknown ahead-right: nearest centres at -35° and -55°
+    g = _unseen_guard()
+    out = g.steer(_obs(), grid, np.zeros((0, 2)), Twist(0.2, -1.0), 0.5, 1.2, 0.3)
+    assert out == Twist(0.0, -1.2)  # toward them, not toward the target on the left
+    assert g.look_rad is not None and -math.pi / 2 < g.look_rad < 0.0  # a turn to face them
+    # looked at, every beam too near (no return: a surface nearer than the minimum range):
+    # still unseen, still refused, but no second look; the turn is toward the target
+    g.observe(_scan_obs(-0.7), 1.0)
+    assert len(_unseen(g, grid)) < len(grid.data[38:48, 52:62].ravel())  # the looked ones
+    out = g.steer(_obs(), grid, np.zeros((0, 2)), Twist(0.2, -1.0), 0.5, 1.2, 0.3)
+    assert out == Twist(0.0, 1.2) and g.look_rad is None
+    # the same block straight ahead, inside the 60° view: no look needed, toward the target
+    grid = _free_grid()
+    grid.data[45:55, 54:60] = -1
+    g = _unseen_guard()
+    out = g.steer(_obs(), grid, np.zeros((0, 2)), Twist(0.2, 0.0), 0.5, 1.2, 0.3)
+    assert out == Twist(0.0, 1.2) and g.look_rad is None

@@ -157,6 +157,11 @@ class NbvConfig(BaseModel):
     guard_map_edge_m: float = Field(
         0.005, ge=0, description="… and from occupied map cells (less half their diagonal), m"
     )
+    guard_unseen_edge_m: float = Field(
+        0.01,
+        ge=0,
+        description="… and from unknown cells no beam crossed lately (less half their diagonal), m",
+    )
     goal_tolerance_m: float = Field(0.15, gt=0, description="goal reached within, m")
     progress_timeout_s: float = Field(10.0, gt=0, description="no progress → goal penalised, s")
     penalty_radius_m: float = Field(0.3, gt=0, description="penalised area around a failed goal")

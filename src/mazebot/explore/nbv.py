@@ -124,7 +124,7 @@ class NbvExplorer:
         )  # fmt: skip
         self.guard = ArcGuard(
             laser, config.guard_memory_s, 4, robot.radius_m + config.guard_edge_m,
-            robot.radius_m, robot.radius_m + config.guard_map_edge_m,
+            robot.radius_m, robot.radius_m + config.guard_map_edge_m, config.guard_unseen_edge_m,
         )  # fmt: skip
         self.reset(rng)
 
@@ -347,9 +347,13 @@ class NbvExplorer:
         # never drive into remembered geometry (the map, the contacts, the last scans beside
         # the view: the map may lag or be off): the nearest clear arc, or a turn on the spot
         route = min(plan.obstacle_clearance_at(x, y) for x, y in pts[k : j + 1])
-        return self.guard.steer(
+        twist = self.guard.steer(
             obs, grid, self.contacts.array(), Twist(v, w), 0.5, c.turn_radps, err, route
         )
+        if self.guard.look_rad is not None:
+            # refused by never-seen cells beside the view: a whole turn to face them, then on
+            self._start_turn(self.guard.look_rad)
+        return twist
 
     # -- pinned: every motion but turning refused, backing off goes nowhere --------------
     def _pinned(self, obs: Observation, t_s: float) -> bool:

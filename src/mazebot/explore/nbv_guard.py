@@ -19,7 +19,7 @@ import math
 import numpy as np
 
 from mazebot.mapping.grid import UNKNOWN, OccupancyGrid
-from mazebot.msgs import Observation, Pose2D, Twist
+from mazebot.msgs import Observation, Pose2D, Twist, wrap_angle
 from mazebot.obstacle_memory import (
     GridQuery,
     Motion,
@@ -47,7 +47,11 @@ class ArcGuard:
         min_m: float,
         radius_m: float,
         map_min_m: float,
+        unseen_edge_m: float | None = None,
     ) -> None:
+        """`unseen_edge_m`: the least distance from the robot's edge to an unseen unknown
+        cell's surface (its centre less half a diagonal) an arc may come to (None: the unseen
+        test is off)."""
         self.geometry = ScanGeometry(
             laser.angle_min_rad, laser.angle_increment_rad, laser.range_min_m,
             laser.range_max_m, laser.mount_x_m, False,
@@ -55,6 +59,9 @@ class ArcGuard:
         self.horizon_s, self.stride, self.min_m = horizon_s, stride, min_m
         self.query = GridQuery(_REACH_M, radius_m, False)
         self.map_min_m, self.radius_m = map_min_m, radius_m
+        self.unseen_edge_m = unseen_edge_m
+        self.fov_half_rad = abs(laser.angle_min_rad)
+        self.mount_x_m = laser.mount_x_m
         self.memory = ObstacleMemory(radius_m, self.geometry, horizon_s, stride)
         self.owns_memory = True  # until `use_memory`: then the Brain's governor fills it
         self.reset()
@@ -69,6 +76,8 @@ class ArcGuard:
             self.memory.reset()
         self.now = np.zeros((0, 2))
         self.t_s = 0.0
+        self.views: list[tuple[float, float, float, float]] = []  # t, laser x, y, yaw
+        self.look_rad: float | None = None  # the turn the last `steer` asks for, if any
 
     def observe(self, obs: Observation, t_s: float) -> None:
         """Take this tick's scan (and remember it, when the memory is the guard's own)."""
@@ -79,9 +88,35 @@ class ArcGuard:
         if scan is None or not len(scan.ranges):
             self.now = np.zeros((0, 2))
             return
+        if obs.scan_is_new and self.unseen_edge_m is not None:
+            self._note_view(p, t_s)
         pts = scan_points(np.asarray(scan.ranges, dtype=np.float64), self.geometry,
                           p.x_m, p.y_m, p.yaw_rad)  # fmt: skip
         self.now = pts[np.isfinite(pts[:, 0])]
+
+    def _note_view(self, p: Pose2D, t_s: float) -> None:
+        """Remember where the laser looked from (odometry frame), for the seen horizon."""
+        horizon = self.memory.seen.horizon_s
+        if horizon <= 0:
+            return
+        c, sn = math.cos(p.yaw_rad), math.sin(p.yaw_rad)
+        self.views.append((t_s, p.x_m + c * self.mount_x_m, p.y_m + sn * self.mount_x_m, p.yaw_rad))
+        while self.views and self.views[0][0] < t_s - horizon:
+            self.views.pop(0)
+
+    def _looked(self, ox: np.ndarray, oy: np.ndarray) -> np.ndarray:
+        """Which odometry-frame points a remembered view held within the Kinect's minimum
+        range and a cell beyond (within the 60° cone): looked at lately, near or not — not
+        evidence of free space (a NaN beam is a surface nearer than the minimum range), only
+        that a look there was had."""
+        out = np.zeros(len(ox), dtype=bool)
+        if not self.views or not len(ox):
+            return out
+        v = np.asarray(self.views)
+        dx, dy = ox[:, None] - v[None, :, 1], oy[:, None] - v[None, :, 2]
+        bearing = np.abs(np.angle(np.exp(1j * (np.arctan2(dy, dx) - v[None, :, 3]))))
+        near = np.hypot(dx, dy) <= self.geometry.range_min_m + self.memory.seen.resolution_m
+        return np.any(near & (bearing <= self.fov_half_rad), axis=1)
 
     def returns_near(self, pose: Pose2D, reach_m: float) -> np.ndarray:
         """Remembered and current returns within `reach_m` of the pose, as offsets from it
@@ -92,12 +127,14 @@ class ArcGuard:
         return pts[np.hypot(pts[:, 0], pts[:, 1]) < reach_m]
 
     def unseen_near(
-        self, grid: OccupancyGrid, map_pose: Pose2D, odom_pose: Pose2D, reach_m: float
-    ) -> np.ndarray:
+        self, grid: OccupancyGrid, map_pose: Pose2D, odom_pose: Pose2D, reach_m: float,
+        looked: bool = False,
+    ) -> np.ndarray:  # fmt: skip
         """World centres (map frame, shape (n, 2)) of the map's unknown cells within `reach_m`
         of the robot that no beam crossed, and the disc did not cover, within the obstacle
         memory's seen horizon (`mazebot.seen_memory`): what may hide a wall's face beside the
-        60° view or inside the Kinect's minimum range. None counted without a seen layer."""
+        60° view or inside the Kinect's minimum range. None counted without a seen layer.
+        `looked`: nor those a view of the seen horizon held (`_looked`)."""
         sv = self.memory.seen
         if sv.horizon_s <= 0 or reach_m <= 0:
             return np.zeros((0, 2))
@@ -124,6 +161,8 @@ class ArcGuard:
         on = (row >= 0) & (row < n) & (col >= 0) & (col < n)
         seen = np.zeros(len(x), dtype=bool)
         seen[on] = sv.seen_t[row[on], col[on]] >= self.t_s - sv.horizon_s
+        if looked:
+            seen |= self._looked(ox, oy)
         return np.column_stack([x[~seen], y[~seen]])
 
     def nearest_m(self, pose: Pose2D, length_m: float, curvature_per_m: float) -> float:
@@ -133,6 +172,21 @@ class ArcGuard:
         mem = self.memory.returns_nearest_along(m, self.t_s, self.horizon_s, _REACH_M)
         now = points_nearest_along(self.now, np.zeros(len(self.now)), 0.0, m)
         return float(min(mem, now))
+
+    def _unseen_outside_disc(
+        self, grid: OccupancyGrid, pm: Pose2D, po: Pose2D, reach_m: float, looked: bool
+    ) -> np.ndarray:
+        """`unseen_near` less the cells under the disc (where the robot stands, as the
+        governor's unknown layer)."""
+        pts = self.unseen_near(grid, pm, po, reach_m, looked)
+        return pts[np.hypot(pts[:, 0] - pm.x_m, pts[:, 1] - pm.y_m) >= self.radius_m]
+
+    def unseen_nearest_m(self, unseen: np.ndarray, pose: Pose2D, length_m: float,
+                         curvature_per_m: float) -> float:  # fmt: skip
+        """The least centre distance along an arc (map frame) to the centres `unseen` (from
+        `unseen_near`; inf when none)."""
+        m = Motion(pose.x_m, pose.y_m, pose.yaw_rad, length_m, curvature_per_m, 4)
+        return float(points_nearest_along(unseen, np.zeros(len(unseen)), 0.0, m))
 
     def map_nearest_m(
         self, grid: OccupancyGrid, contacts: np.ndarray, pose: Pose2D, length_m: float,
@@ -157,19 +211,32 @@ class ArcGuard:
         than a layer's minimum already, an arc may not bring it nearer still. `route_m` is the
         planner's least centre clearance (to occupied cell centres) along the route ahead: a
         squeeze the planner chose (a gap 0.42 m wide) is allowed that near, less a cell's
-        half-diagonal and 1 cm, never nearer than the robot's edge to a return."""
+        half-diagonal and 1 cm, never nearer than the robot's edge to a return. Unseen unknown
+        cells (`unseen_edge_m`) take no such allowance; when only they refuse every arc,
+        `look_rad` is set and the turn is toward the nearest not looked at lately, while it
+        lies outside the view."""
         v, w = twist.linear_x, twist.angular_z
         if v <= 0.0:
             return twist
         po, pm = obs.odom.pose, obs.pose
         here = self.nearest_m(po, 0.0, 0.0)
         here_map = self.map_nearest_m(grid, contacts, pm, 0.0, 0.0)
+        self.look_rad = None
+        unseen = np.zeros((0, 2))
+        unseen_m = math.inf
+        if self.unseen_edge_m is not None:
+            unseen_m = self.radius_m + grid.resolution_m * math.sqrt(0.5) + self.unseen_edge_m
+            unseen = self._unseen_outside_disc(grid, pm, po, unseen_m + v * lookahead_s, False)
+        unseen_on = len(unseen) > 0
+        here_unseen = self.unseen_nearest_m(unseen, pm, 0.0, 0.0) if unseen_on else math.inf
+        need_unseen = unseen_m if here_unseen >= unseen_m else here_unseen - 0.001
         floor = route_m - ROUTE_SLACK_M
         min_m = min(self.min_m, max(floor, self.radius_m + 0.005))
         map_min_m = min(self.map_min_m, max(floor, self.radius_m - 0.01))
         need = min_m if here >= min_m else here - 0.001
         need_map = map_min_m if here_map >= map_min_m else here_map - 0.001
         length = v * lookahead_s
+        unseen_refused = False
         for dw in _DW_RADPS:
             w2 = float(np.clip(w + dw, -max_radps, max_radps))
             if dw != 0.0 and w2 == w:
@@ -178,5 +245,22 @@ class ArcGuard:
                 self.nearest_m(po, length, w2 / v) >= need
                 and self.map_nearest_m(grid, contacts, pm, length, w2 / v) >= need_map
             ):
-                return Twist(v, w2)
+                if not unseen_on or (
+                    self.unseen_nearest_m(unseen, pm, length, w2 / v) >= need_unseen
+                ):
+                    return Twist(v, w2)
+                unseen_refused = True
+        if unseen_refused:
+            # what refused the arcs left clear of the rest: look at it before driving there,
+            # once (still unseen after a look: a surface nearer than the minimum range)
+            fresh = self._unseen_outside_disc(grid, pm, po, unseen_m + length, True)
+            if len(fresh):
+                d = np.hypot(fresh[:, 0] - pm.x_m, fresh[:, 1] - pm.y_m)
+                k = int(np.argmin(d))
+                bearing = wrap_angle(
+                    math.atan2(fresh[k, 1] - pm.y_m, fresh[k, 0] - pm.x_m) - pm.yaw_rad
+                )
+                if abs(bearing) > 0.5 * self.fov_half_rad:
+                    self.look_rad = bearing - math.copysign(0.5 * self.fov_half_rad, bearing)
+                    return Twist(0.0, math.copysign(max_radps, self.look_rad))
         return Twist(0.0, math.copysign(max_radps, err_rad))
