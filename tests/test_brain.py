@@ -179,3 +179,25 @@ def test_one_split_of_the_seed_for_simulator_brain_and_faults() -> None:
     got = [g.random() for g in (s.sim, s.mapper, s.strategy, s.fault_schedule, s.fault_injector)]
     assert got == old
     assert len(set(got)) == 5
+
+
+def test_the_governor_places_a_scan_at_the_odometry_it_was_taken_at() -> None:
+    """On a robot the scan is sensed with the odometry at its stamp, then the tick decides on a
+    newer odometry (`mazebot.ros.odom_at_stamp`): the remembered returns stay where the scan saw
+    them, not shifted along with the robot's last 2 cm."""
+    from mazebot.obstacle_memory import Motion
+
+    ahead = Motion(0.0, 0.0, 0.0, 0.3, 0.0, 6)  # short of the wall
+
+    def wall_from_origin(later: Pose2D) -> float:
+        brain = Brain(CFG, "nbv", "odom", seed=1)
+        brain.sense(Odometry(0.0, Pose2D()), _wall_scan(0.0))
+        brain.sense(Odometry(0.1, later), None)
+        d = brain.decide(0.1, Odometry(0.1, later), (False, False, False))
+        assert d.obs.scan_pose == Pose2D()
+        assert d.obs.odom.pose == later
+        return brain.governor.memory.returns_nearest_along(ahead, 0.1, 20.0, 3.0)
+
+    same = wall_from_origin(Pose2D())
+    assert 0.5 < same < 0.8
+    assert wall_from_origin(Pose2D(0.02, 0.0, 0.0)) == pytest.approx(same, abs=1e-9)

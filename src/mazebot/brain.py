@@ -120,6 +120,7 @@ class Brain:
         self.pose = Pose2D()
         self.odom: Odometry | None = None
         self.scan: LaserScan | None = None
+        self._scan_odom: Pose2D | None = None  # the (repaired) odometry pose it was taken at
         self._scan_is_new = False
         self._odom_fault: str | None = None
         self._lost_reason = ""
@@ -173,6 +174,7 @@ class Brain:
             if scan is not None:
                 self.reloc.add(scan, odom.pose)
                 self.scan, self._scan_is_new = self.nan_bursts.filter(scan, odom.pose), True
+                self._scan_odom = odom.pose
             self.odom = odom
             self.pose = self.mapper.update(odom, None, None)
             return self.pose
@@ -196,6 +198,7 @@ class Brain:
         self.pose = self.mapper.update(odom, fold, truth if self.needs_truth else None)
         if scan is not None:  # the governor's and the strategy's view (`mazebot.nan_bursts`)
             self.scan, self._scan_is_new = self.nan_bursts.filter(scan, odom.pose), True
+            self._scan_odom = odom.pose
         return self.pose
 
     def _moved_during_turn(self, jump: float | None, odom_fault: str | None) -> str | None:
@@ -282,7 +285,8 @@ class Brain:
                 self._lose_map(t_s, lost)
         grid = self.mapper.grid()
         seen = self.odom if self.odom is not None else odom
-        obs = Observation(t_s, seen, self.scan, self._scan_is_new, bumpers, self.pose)
+        at = None if self._scan_odom == seen.pose else self._scan_odom  # (a robot's newer tick)
+        obs = Observation(t_s, seen, self.scan, self._scan_is_new, bumpers, self.pose, at)
         self._scan_is_new = False
         if self.reloc.active:
             turned = round(math.degrees(self.reloc.turned_rad))

@@ -130,6 +130,9 @@ class Observation:
     `odom`: latest odometry (odom frame = start pose as the wheels saw it). `scan`: the latest
     scan (None until the first arrives); `scan_is_new` is True on the tick it arrived.
     `bumpers`: (left, center, right) pressed now. `pose`: the mapper's estimate in the map frame.
+    `scan_odom`: the odometry pose the scan was taken at, when that is not `odom`'s (on a robot
+    the scan is paired with the odometry at its stamp, and the tick decides on a newer one);
+    `scan_pose` is the one to place the scan's returns in the odometry frame with.
     """
 
     t_s: float
@@ -138,3 +141,9 @@ class Observation:
     scan_is_new: bool
     bumpers: tuple[bool, bool, bool]
     pose: Pose2D
+    scan_odom: Pose2D | None = None
+
+    @property
+    def scan_pose(self) -> Pose2D:
+        """The odometry pose the scan was taken at (`odom`'s unless `scan_odom` says)."""
+        return self.odom.pose if self.scan_odom is None else self.scan_odom

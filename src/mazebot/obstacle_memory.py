@@ -145,11 +145,13 @@ class ObstacleMemory:
         bumpers: Bumpers,
         t_s: float,
         map_pose: Pose2D | None = None,
+        scan_pose: Pose2D | None = None,
     ) -> None:
         """Fold in one tick (odometry frame): the current scan's returns (remembered when new,
-        every `scan_stride`-th beam) and a contact where a bumper is pressed (its map-frame
-        copy at `map_pose`, default the odometry pose; `ContactLayer`)."""
-        p = odom_pose
+        every `scan_stride`-th beam), placed at `scan_pose` (the odometry pose the scan was taken
+        at; default `odom_pose`), and a contact where a bumper is pressed (its map-frame copy at
+        `map_pose`, default the odometry pose; `ContactLayer`)."""
+        p = odom_pose if scan_pose is None else scan_pose
         if scan is not None and len(scan.ranges):
             ranges = np.asarray(scan.ranges, dtype=np.float64)
             self._now = scan_points(ranges, self.geometry, p.x_m, p.y_m, p.yaw_rad)
@@ -169,6 +171,7 @@ class ObstacleMemory:
                 self.seen.mark(t_s, laser, scan)
         else:
             self._now, self._now_t = np.zeros((0, 2)), np.zeros(0)
+        p = odom_pose  # the robot's disc and its bumpers are where it is now
         if self.seen.horizon_s > 0:
             self.seen.mark_footprint(t_s, p.x_m, p.y_m, self.radius_m)
         mp = p if map_pose is None else map_pose

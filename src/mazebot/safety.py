@@ -246,7 +246,9 @@ class Governor:
         # along the arc it drives (yaw per metre of travel; in place: straight ahead)
         curv = 0.0 if abs(v_want) < 1e-3 else max(-CURV_MAX, min(CURV_MAX, w_want / v_want))
         r = cfg.robot.radius_m
-        self.memory.observe(obs.odom.pose, obs.scan, obs.scan_is_new, obs.bumpers, t_s, obs.pose)
+        self.memory.observe(
+            obs.odom.pose, obs.scan, obs.scan_is_new, obs.bumpers, t_s, obs.pose, obs.scan_pose
+        )
         d = self._distances(obs, grid, sign * look, curv, t_s, need + look)
         d_scan, d_mem = d.scan_m - r, min(d.memory_m, d.contacts_m) - r
         d_map, d_unk = d.map_occupied_m - r, d.map_unknown_m - r

@@ -83,8 +83,10 @@ class ArcGuard:
         """Take this tick's scan (and remember it, when the memory is the guard's own)."""
         self.t_s = t_s
         if self.owns_memory:
-            self.memory.observe(obs.odom.pose, obs.scan, obs.scan_is_new, (False,) * 3, t_s)
-        scan, p = obs.scan, obs.odom.pose
+            self.memory.observe(
+                obs.odom.pose, obs.scan, obs.scan_is_new, (False,) * 3, t_s, None, obs.scan_pose
+            )
+        scan, p = obs.scan, obs.scan_pose
         if scan is None or not len(scan.ranges):
             self.now = np.zeros((0, 2))
             return
