@@ -105,3 +105,28 @@ def test_too_close_beams_count_for_the_governor_but_are_no_return_for_a_strategy
     mem.observe(Pose2D(), None, False, (False, True, False), 5.0)
     assert mem.contacts_nearest_along(STILL, 6.0, 2.0) == pytest.approx(R + CONTACT_OUT_M)
     assert math.isinf(mem.contacts_nearest_along(STILL, 8.0, 2.0))
+
+
+def test_a_ghost_the_next_scan_sees_through_is_forgotten_a_wall_is_not() -> None:
+    cfg = MazebotConfig()
+    la, sc = cfg.laser, cfg.safety
+    g = ScanGeometry(la.angle_min_rad, la.angle_increment_rad, la.range_min_m, la.range_max_m,
+                     la.mount_x_m, True)  # fmt: skip
+    free, q = _map(FREE), GridQuery(3.0, R, True)
+    ghost = np.full(la.beams, 2.5)
+    ghost[300:340] = 0.8  # a leg 0.8 m ahead of the laser, walls 2.5 m off
+    after = np.full(la.beams, 2.5)  # gone: the beams pass where it stood
+    for margin, kept in ((sc.memory_clear_margin_m, False), (None, True)):
+        mem = ObstacleMemory(R, g, 30.0, 4, clear_margin_m=margin)
+        mem.observe(Pose2D(), scan_from_config(la, 0.0, ghost), True, (False,) * 3, 0.0)
+        mem.observe(Pose2D(), scan_from_config(la, 0.1, after), True, (False,) * 3, 0.1)
+        d = mem.nearest_obstacle_along(STILL, STILL, free, q, 0.1).memory_m
+        assert d == pytest.approx(0.8 - 0.087, abs=0.02) if kept else d > 2.3
+        assert mem.cleared == (0 if kept else 10)  # every 4th of the 40 beams
+    # a wall keeps being seen: its returns are never forgotten
+    mem = ObstacleMemory(R, g, 30.0, 4, clear_margin_m=sc.memory_clear_margin_m)
+    for k in range(5):
+        mem.observe(Pose2D(), scan_from_config(la, 0.1 * k, ghost), True, (False,) * 3, 0.1 * k)
+    mem.observe(Pose2D(0.0, 0.0, math.pi), None, False, (False,) * 3, 1.0)  # turned away
+    d = mem.nearest_obstacle_along(STILL, STILL, free, q, 1.0).memory_m
+    assert d == pytest.approx(0.8 - 0.087, abs=0.02) and mem.cleared == 0

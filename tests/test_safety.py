@@ -16,6 +16,7 @@ from mazebot.sim.laser import scan_from_config
 
 CFG = MazebotConfig()
 FAST = Twist(0.2, 0.0)
+BACK = Twist(-0.2, 0.0)  # FAST backwards
 
 
 def make_scan(t_s: float, range_m: float | None = 3.0, ranges: np.ndarray | None = None):
@@ -80,8 +81,11 @@ def test_wall_ahead_in_scan_slows_before_near():
     assert out.telemetry["clearance_scan_m"] == pytest.approx(0.335 - LOOK_M, abs=1e-3)
     assert out.state == "limited"
     assert out.twist.linear_x <= CFG.contest.near_speed_mps
-    # the wall leaves the 60° view (the robot turned): it is remembered in the odom frame...
-    out = g.step(obs(0.1, scan=make_scan(0.1, 1.5)), free_grid(), FAST, 0.1)
+    # the wall leaves the 60° view (the robot turned round; it backs toward the wall): it is
+    # remembered in the odom frame... (a scan whose beams passed where it stood would forget
+    # it: tests/test_obstacle_memory.py)
+    turned = Pose2D(0.0, 0.0, math.pi)
+    out = g.step(obs(0.1, pose=turned, scan=make_scan(0.1, 1.5)), free_grid(), BACK, 0.1)
     assert out.state == "limited"
     assert out.telemetry["clearance_memory_m"] == pytest.approx(0.335 - LOOK_M, abs=0.02)
     # ...for memory_s, then forgotten
@@ -100,9 +104,10 @@ def test_a_wall_far_enough_ahead_allows_the_top_speed():
 def test_memory_follows_the_odometry_frame():
     g = Governor(governor_sections(CFG))
     g.step(obs(0.0, scan=make_scan(0.0, 1.0)), free_grid(), FAST, 0.0)  # wall 0.913 m ahead
-    # 0.4 m further on, facing the same way, the wall is 0.513 m from the centre
-    moved = obs(0.1, pose=Pose2D(0.4, 0.0, 0.0), scan=make_scan(0.1, 3.0))
-    out = g.step(moved, free_grid(), FAST, 0.1)
+    # 0.4 m further on, turned round (the wall out of view, backing toward it), the wall is
+    # 0.513 m from the centre
+    moved = obs(0.1, pose=Pose2D(0.4, 0.0, math.pi), scan=make_scan(0.1, 3.0))
+    out = g.step(moved, free_grid(), BACK, 0.1)
     assert out.telemetry["clearance_memory_m"] == pytest.approx(0.513 - 0.178 - LOOK_M, abs=0.02)
     assert out.state == "limited"
 

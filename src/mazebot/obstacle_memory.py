@@ -9,6 +9,9 @@ A small layered costmap (as Nav2's layers), queried through one small interface:
   hold them far off after a long drift) — `mazebot.scan_memory`; beams too close to measure
   (NaN, or under range_min) are kept apart as points at range_min when the geometry says
   `nan_is_near` (the governor counts them, a strategy's `returns_nearest_along` does not);
+  with `clear_margin_m` set, each new scan first forgets the measured returns its beams passed
+  through (`ScanMemory.clear_seen_through`: a ghost, a leg that walked off), so a spurious
+  return closes no passage for the horizon's 30 s once the robot looks at it again;
 - **contacts**: where a bumper closed (what the robot hit may be in neither map nor scan), with
   the bumper geometry in one place (`BUMPER_SPANS_RAD`, `contact_points`) — `mazebot.contacts`:
   each point in the odometry frame (the governor's) and in the map frame of its tick (the
@@ -119,8 +122,14 @@ class ObstacleMemory:
         scan_stride: int,
         seen: SeenMemory | None = None,
         contact_horizon_s: float = math.inf,
+        clear_margin_m: float | None = None,
+        clear_width_m: float = 0.03,
     ) -> None:
+        """`clear_margin_m`: forget a remembered return when every beam of a new scan within
+        `clear_width_m` of it measured a return more than this beyond it (None: never)."""
         self.radius_m = radius_m
+        self.clear_margin_m, self.clear_width_m = clear_margin_m, clear_width_m
+        self.cleared = 0  # remembered returns forgotten as seen through, over the run
         self.geometry = geometry
         self.scan_stride = scan_stride
         self.scans = ScanMemory(scan_horizon_s)  # measured returns
@@ -135,6 +144,7 @@ class ObstacleMemory:
         self.near.clear()
         self.seen.clear()
         self.contacts.reset()
+        self.cleared = 0
         self._now, self._now_t = np.zeros((0, 2)), np.zeros(0)
 
     def observe(
@@ -154,6 +164,13 @@ class ObstacleMemory:
             ranges = np.asarray(scan.ranges, dtype=np.float64)
             self._now = scan_points(ranges, self.geometry, p.x_m, p.y_m, p.yaw_rad)
             self._now_t = np.zeros(len(self._now))
+            if scan_is_new and self.scans.horizon_s > 0 and self.clear_margin_m is not None:
+                g, c, sn = self.geometry, math.cos(p.yaw_rad), math.sin(p.yaw_rad)
+                laser = (p.x_m + c * g.mount_x_m, p.y_m + sn * g.mount_x_m, p.yaw_rad)
+                beams = (scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max)
+                self.cleared += self.scans.clear_seen_through(
+                    t_s, laser, ranges, beams, self.clear_margin_m, self.clear_width_m
+                )
             if scan_is_new and self.scans.horizon_s > 0:
                 kept = self._now[:: self.scan_stride]
                 found = np.isfinite(kept[:, 0])

@@ -127,7 +127,10 @@ class Governor:
         seen = SeenMemory(
             sc.seen_s, sc.seen_size_m, sc.seen_resolution_m, sc.seen_reach_m, sc.memory_stride
         )
-        return ObstacleMemory(c.robot.radius_m, geometry, sc.memory_s, sc.memory_stride, seen)
+        return ObstacleMemory(
+            c.robot.radius_m, geometry, sc.memory_s, sc.memory_stride, seen,
+            clear_margin_m=sc.memory_clear_margin_m, clear_width_m=sc.memory_clear_width_m,
+        )  # fmt: skip
 
     # -- helpers -------------------------------------------------------------------------
     def _distances(

@@ -59,6 +59,18 @@ class SafetyConfig(BaseModel):
         30.0, ge=0, description="scan returns remembered in the odometry frame this long, s"
     )
     memory_stride: int = Field(4, ge=1, description="remember every n-th beam")
+    memory_clear_margin_m: float | None = Field(
+        0.10,
+        ge=0,
+        description=(
+            "a remembered return is forgotten when every beam of a new scan within "
+            "memory_clear_width_m of it measured a return this much beyond it (a ghost, a leg: "
+            "later beams pass through it; a real surface keeps ending them), m (null: never)"
+        ),
+    )
+    memory_clear_width_m: float = Field(
+        0.03, ge=0, description="sideways half-width of the beams that must pass a return, m"
+    )
     unknown_is_obstacle: bool = Field(
         True, description="unknown map cells near the robot count as possible obstacles"
     )

@@ -5,8 +5,15 @@ only when it would overwrite points still inside the horizon, so a 10 Hz or a 30
 fit. The buffer is cut into chunks of `CHUNK` slots, each with its bounding box and newest time
 (`boxes`: x_min, x_max, y_min, y_max, t_max), so a query near the robot skips the chunks that lie
 far away or hold only forgotten points (adjacent beams land in one chunk: chunks are compact).
-Writes and the nearest-point query are compiled passes, with no per-tick copying. Pure: time
-arrives with each call.
+Writes and the nearest-point query are compiled passes, with no per-tick copying.
+
+`clear_seen_through` forgets the points a new scan's beams passed through: a point is dropped
+when every beam within `width_m` of it (sideways, at its distance) measured a return more than
+`margin_m` beyond it. A depth camera's finite return at r means nothing stood on the ray before
+r, even nearer than its minimum range (there it reads NaN), so such a point was a short spurious
+return (a leg, a cable) or has moved. A real surface keeps being seen where it is (the beams end
+on it, not beyond), and the points outside the current view, or behind a beam that did not
+return (NaN, +inf), stay. Pure: time arrives with each call.
 """
 
 from __future__ import annotations
@@ -69,6 +76,59 @@ def _any_live(t: np.ndarray, head: int, n: int, t_min: float) -> bool:  # pragma
     return False
 
 
+@numba.njit(cache=True)
+def _clear_through(
+    pts: np.ndarray, t: np.ndarray, boxes: np.ndarray, t_min: float, lx: float, ly: float,
+    yaw: float, angle_min: float, inc: float, ranges: np.ndarray, range_min: float,
+    range_max: float, margin_m: float, width_m: float,
+) -> int:  # pragma: no cover - compiled  # fmt: skip
+    n = ranges.shape[0]
+    half_fov = 0.5 * inc * (n - 1)
+    mid = angle_min + half_fov
+    cleared = 0
+    for k in range(boxes.shape[0]):
+        if boxes[k, T_MAX] < t_min:
+            continue
+        # skip a chunk whose box lies wholly outside the view (boxes are small: adjacent beams)
+        cx, cy = 0.5 * (boxes[k, X0] + boxes[k, X1]), 0.5 * (boxes[k, Y0] + boxes[k, Y1])
+        rad = 0.5 * math.hypot(boxes[k, X1] - boxes[k, X0], boxes[k, Y1] - boxes[k, Y0])
+        dc = math.hypot(cx - lx, cy - ly)
+        if dc > rad + 1e-9:
+            bc = math.atan2(cy - ly, cx - lx) - yaw - mid
+            bc = (bc + math.pi) % (2 * math.pi) - math.pi
+            if abs(bc) - math.asin(min(1.0, rad / dc)) > half_fov + inc:
+                continue
+        changed = False
+        for j in range(k * CHUNK, (k + 1) * CHUNK):
+            if t[j] < t_min or pts[j, 0] != pts[j, 0]:
+                continue
+            dx, dy = pts[j, 0] - lx, pts[j, 1] - ly
+            d = math.hypot(dx, dy)
+            b = math.atan2(dy, dx) - yaw - angle_min
+            b = (b + math.pi) % (2 * math.pi) - math.pi  # relative to the first beam
+            if b < -0.5 * inc:
+                b += 2 * math.pi
+            i = int(round(b / inc))
+            if i < 0 or i >= n:
+                continue
+            w = int(math.ceil(math.atan2(width_m, max(d, 1e-6)) / inc))
+            if i - w < 0 or i + w >= n:
+                continue  # at the edge of the view: the beams beside it were not taken
+            through = True
+            for q in range(i - w, i + w + 1):
+                r = ranges[q]
+                if not (r >= range_min and r <= range_max and r > d + margin_m):
+                    through = False
+                    break
+            if through:
+                pts[j, 0], pts[j, 1], t[j] = np.nan, np.nan, -np.inf
+                changed = True
+                cleared += 1
+        if changed:
+            _reboxed(pts, t, boxes, k)
+    return cleared
+
+
 class ScanMemory:
     def __init__(self, horizon_s: float, capacity: int = 8192) -> None:
         self.horizon_s = horizon_s
@@ -95,6 +155,23 @@ class ScanMemory:
             self._grow()
         pts = np.ascontiguousarray(points, dtype=np.float64)
         self.head = int(_write(self.pts, self.t, self.boxes, self.head, pts, float(t_s)))
+
+    def clear_seen_through(
+        self, t_s: float, laser: tuple[float, float, float], ranges: np.ndarray,
+        beams: tuple[float, float, float, float], margin_m: float, width_m: float,
+    ) -> int:  # fmt: skip
+        """Forget the remembered points that this scan's beams passed through (see the module
+        docstring). `laser`: its x, y, yaw in the memory's frame; `beams`: angle_min,
+        angle_increment, range_min, range_max. Returns how many were forgotten."""
+        if len(ranges) == 0:
+            return 0
+        r = np.ascontiguousarray(ranges, dtype=np.float64)
+        return int(
+            _clear_through(
+                self.pts, self.t, self.boxes, t_s - self.horizon_s, *laser, *beams[:2], r,
+                *beams[2:], margin_m, width_m,
+            )
+        )  # fmt: skip
 
     def nearest_m(self, x_m: float, y_m: float, t_s: float) -> float:
         """Distance from a point to the nearest remembered return (inf when none)."""
