@@ -93,6 +93,34 @@ def test_strategy_starts_with_a_look_and_backs_off_after_a_bump() -> None:
     assert out.telemetry["bumps"] == 3  # an arc over the centre bumper
 
 
+def _obs_at(t: float, x: float, bumpers: tuple[bool, bool, bool]) -> Observation:
+    return Observation(t, Odometry(t, Pose2D(x, 0.0, 0.0)), None, False, bumpers, Pose2D(x, 0.0))
+
+
+def test_a_press_still_held_after_a_back_off_that_moved_is_not_backed_off_again() -> None:
+    """A stuck bumper: backing off once moved the robot away, yet the bumper stays pressed;
+    backing on would drive blind into whatever is behind. Released and pressed again, or
+    held where the back-off began (pinned), it backs off again."""
+    s = make_strategy("nbv", MazebotConfig(), np.random.default_rng(0))
+    s.step(_obs(0.0), room(20), 0.0)
+    held = (False, True, False)
+    assert s.step(_obs_at(5.0, 0.0, held), room(20), 5.0).twist.linear_x < 0
+    out = s.step(_obs_at(6.0, -0.1, held), room(20), 6.0)  # backed 0.1 m, still pressed
+    assert out.status != "bumper" and out.twist.linear_x >= 0
+    assert s.step(_obs_at(7.5, -0.1, held), room(20), 7.5).twist.linear_x >= 0
+    s.step(_obs_at(8.0, -0.1, (False, False, False)), room(20), 8.0)  # released
+    assert s.step(_obs_at(9.0, -0.1, held), room(20), 9.0).twist.linear_x < 0  # a new press
+
+
+def test_a_press_held_where_the_back_off_began_backs_off_again() -> None:
+    s = make_strategy("nbv", MazebotConfig(), np.random.default_rng(0))
+    s.step(_obs(0.0), room(20), 0.0)
+    held = (False, True, False)
+    s.step(_obs_at(5.0, 0.0, held), room(20), 5.0)
+    out = s.step(_obs_at(6.0, -0.01, held), room(20), 6.0)  # the back-off went nowhere
+    assert out.status == "bumper"
+
+
 def test_explores_a_small_maze_completely_and_says_done() -> None:
     world = World(3.0, 3.0, (Box(1.5, 1.5, 1.2, 0.3, 0.0),), Pose2D(0.5, 0.5, 0.0), "small")
     r = run_episode(RunSpec(world, strategy="nbv", mapper="truth", seed=1, time_s=300))

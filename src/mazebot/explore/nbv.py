@@ -160,6 +160,7 @@ class NbvExplorer:
         self.goal_bumps = 0  # bumps on the way to the goal held
         self.backup_until_s = -1.0
         self.last_bump: tuple[float, float, float] | None = None  # t, x, y of the last bump
+        self.held_from: tuple[float, float] | None = None  # x, y of a back-off still pressed
         self.escape: tuple[float, float, float, float] | None = None  # yaw, x, y, until
         self.best_dist_m = math.inf  # least remaining travel to the goal so far, s
         self.progress_t_s = 0.0
@@ -172,7 +173,10 @@ class NbvExplorer:
         c = self.cfg
         self.guard.observe(obs, t_s)
         self.contacts.observe(obs, t_s)
-        if any(obs.bumpers) and t_s >= self.backup_until_s:
+        if not any(obs.bumpers):
+            self.held_from = None
+        elif t_s >= self.backup_until_s and self._new_press(obs):
+            self.held_from = (obs.pose.x_m, obs.pose.y_m)
             self.backup_until_s = t_s + c.backup_s
             self.refusals.press(obs.pose, obs.bumpers, grid, t_s)
             self._bumped(t_s)
@@ -354,6 +358,21 @@ class NbvExplorer:
             # refused by never-seen cells beside the view: a whole turn to face them, then on
             self._start_turn(self.guard.look_rad)
         return twist
+
+    def _new_press(self, obs: Observation) -> bool:
+        """Whether a press calls for a back-off: the bumpers were released since the last
+        one began, or they are still pressed where it began (backing off went nowhere: the
+        pinned case, `_pinned`). A press held while the back-off moved the robot away is not
+        backed off again: a real contact releases once the robot backs away from it, so what
+        still presses is a stuck bumper or a wall alongside — backing on drives blind into
+        whatever is behind (stuck-bumper random maze 4, seed 1: 0.5 m back over 5 s into a
+        wall, main c5bf574)."""
+        if self.held_from is None:
+            return True
+        p = obs.pose
+        return (
+            math.hypot(p.x_m - self.held_from[0], p.y_m - self.held_from[1]) < self.cfg.pin_move_m
+        )
 
     # -- pinned: every motion but turning refused, backing off goes nowhere --------------
     def _pinned(self, obs: Observation, t_s: float) -> bool:
