@@ -14,7 +14,9 @@ passages. It
   shorter way (fast in-place turns at `look_radps`);
 - keeps its goal (scored afresh each plan, even when it left the best 40) unless another scores
   `switch_gain` times better;
-- after a bump remembers the contact point as an obstacle, backs off and penalises the goal; a
+- after a bump remembers the contact point as an obstacle, backs off and penalises the goal
+  (once per press: a bumper still pressed after a back-off that moved the robot is stuck or
+  beside a wall, and backing on drives blind, `_new_press`); a
   goal without progress for `progress_timeout_s` is penalised too. Penalised views score a tenth
   for `penalty_s`: tried again later, from elsewhere, never dropped while the robot still fits;
 - when pinned (a second bump where the first one was: backing off went nowhere, the governor
