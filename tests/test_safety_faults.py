@@ -87,6 +87,18 @@ def test_a_long_press_with_nothing_ahead_is_named_a_stuck_bumper() -> None:
     assert g.step(near, obs(t + 0.1, left), t + 0.1).state == "bumper"  # something is there
 
 
+def test_a_press_still_held_after_moving_away_is_a_stuck_bumper_whatever_is_ahead() -> None:
+    g = guard()
+    left = (True, False, False)
+    near = gov(0.0, "bumper", clearance=0.1)  # a wall ahead: the 2 s rule cannot judge
+    at = lambda t, x: Observation(t, Odometry(t, Pose2D(x, 0.0)), None, False, left, Pose2D())  # noqa: E731
+    assert g.step(near, at(0.0, 0.0), 0.0).state == "bumper"
+    assert g.step(near, at(0.3, -0.03), 0.3).state == "bumper"  # not far yet
+    out = g.step(near, at(0.6, -0.06), 0.6)
+    assert out.state == "bumper_stuck" and "after moving 0.06 m" in out.reason
+    assert g.stuck == left and g.strategy_bumpers(left) == (False, False, False)
+
+
 def test_never_looser_than_the_governor() -> None:
     g = guard()
     rng = np.random.default_rng(0)

@@ -78,6 +78,11 @@ class RecoveryConfig(BaseModel):
     bumper_stuck_s: float = Field(
         2.0, gt=0, description="a bumper pressed this long with a clear scan ahead is suspect, s"
     )
+    bumper_stuck_moved_m: float = Field(
+        0.05,
+        gt=0,
+        description="a bumper still pressed after the robot moved this far is suspect, m",
+    )
     map_lost_hold_s: float = Field(
         1.0, ge=0, description="stand still this long after declaring the map lost, s"
     )

@@ -20,9 +20,12 @@ still holds. In priority order, below the time limit:
    (a loaded laptop: the base runs the last command until its timeout): hold |v| to the near
    speed for ``recovery.lag_hold_s``, so travel between decisions can never break the rule.
 6. ``bumper_stuck`` — a bumper pressed for ``recovery.bumper_stuck_s`` while the scan sees
-   nothing within 0.3 m ahead: named as suspect; the bumper rule (no forward motion) stays.
+   nothing within 0.3 m ahead, or still pressed after the odometry moved
+   ``recovery.bumper_stuck_moved_m`` from where the press began (a real contact releases once
+   the robot backs away from it): named as suspect; the bumper rule (no forward motion) stays.
    `strategy_bumpers` then hides it from the strategy until it releases, so a strategy does not
-   keep backing away and marking phantom contacts (the governor still sees it).
+   keep backing away, and `stuck` tells the Brain not to lay its contact points (turning in
+   place with it pressed laid a ring of phantom contacts round the robot).
 
 No clock, no I/O.
 """
@@ -53,7 +56,13 @@ class FaultGuard:
         self._late_until_s = -math.inf
         self._late_reason = ""
         self._pressed_since: float | None = None
+        self._pressed_at: tuple[float, float] | None = None
         self._stuck = (False, False, False)  # judged stuck, hidden from the strategy
+
+    @property
+    def stuck(self) -> tuple[bool, bool, bool]:
+        """The bumpers judged stuck (until each releases)."""
+        return self._stuck
 
     def strategy_bumpers(self, bumpers: tuple[bool, bool, bool]) -> tuple[bool, bool, bool]:
         """The bumpers as the strategy should see them: those judged stuck read released."""
@@ -86,6 +95,15 @@ class FaultGuard:
             if any(obs.bumpers)
             else None
         )
+        op = obs.odom.pose
+        if self._pressed_since is None:
+            self._pressed_at = None
+        elif self._pressed_at is None:
+            self._pressed_at = (op.x_m, op.y_m)
+        moved = (
+            0.0 if self._pressed_at is None
+            else math.hypot(op.x_m - self._pressed_at[0], op.y_m - self._pressed_at[1])
+        )  # fmt: skip
         tele = dict(gov.telemetry)
         if trust is not None and trust.contradicting_frac is not None:
             tele["map_contradiction"] = round(trust.contradicting_frac, 3)
@@ -113,14 +131,21 @@ class FaultGuard:
         if (
             gov.state == "bumper"
             and self._pressed_since is not None
-            and t_s - self._pressed_since >= rc.bumper_stuck_s
-            and _or_inf(tele.get("clearance_scan_m")) > STUCK_CLEAR_AHEAD_M
+            and (
+                (
+                    t_s - self._pressed_since >= rc.bumper_stuck_s
+                    and _or_inf(tele.get("clearance_scan_m")) > STUCK_CLEAR_AHEAD_M
+                )
+                or moved >= rc.bumper_stuck_moved_m
+            )
         ):
             held = t_s - self._pressed_since
-            reason = (
-                f"bumper pressed {held:.1f} s with nothing seen ahead: a stuck bumper? "
-                "no forward motion"
+            why = (
+                f"still pressed after moving {moved:.2f} m"
+                if moved >= rc.bumper_stuck_moved_m
+                else f"pressed {held:.1f} s with nothing seen ahead"
             )
+            reason = f"bumper {why}: a stuck bumper? no forward motion"
             tele.update(state="bumper_stuck", reason=reason)
             b = obs.bumpers
             self._stuck = (bool(b[0]), bool(b[1]), bool(b[2]))
