@@ -159,3 +159,19 @@ def test_box_steps_let_the_climber_correct_inside_a_tight_correction_box() -> No
         out[box] = (math.hypot(x, y) + abs(a), sc)
     # the fixed steps reach only their 6 and 3 mm levels; the box steps refine to 0.2 mm
     assert out[True][0] < 0.6 * out[False][0] and out[True][1] > out[False][1]
+
+
+def test_the_heading_sigma_grows_with_the_time_an_update_took() -> None:
+    """A gyro's heading walks with time, not distance: 0.1 m at the contest's 0.1 m/s takes
+    1 s, and a robot that stood still for a minute has a minute of walk in its next update."""
+    from mazebot.slam.filter import motion_sigma
+
+    cfg = FilterConfig(srt=0.01, stt=0.01, min_sigma_rad=0.0008, heading_walk_rad_per_sqrt_s=0.002)
+    delta = np.array([0.1, 0.0, 0.0])
+    assert math.isclose(motion_sigma(cfg, delta, 0.4)[2], 0.002 * math.sqrt(0.4))
+    assert math.isclose(motion_sigma(cfg, delta, 60.0)[2], 0.002 * math.sqrt(60.0))
+    # a fast turn (0.1 rad in 0.08 s) keeps its rotation term; no walk term: the old model
+    assert math.isclose(motion_sigma(cfg, np.array([0.0, 0.0, 0.1]), 0.08)[2], 0.001)
+    off = cfg.model_copy(update={"heading_walk_rad_per_sqrt_s": 0.0})
+    assert math.isclose(motion_sigma(off, delta, 60.0)[2], 0.001)
+    assert np.allclose(motion_sigma(cfg, delta, 60.0)[:2], motion_sigma(off, delta, 60.0)[:2])

@@ -135,7 +135,51 @@ def _drive_heading_error_deg(overrides: dict, seed: int) -> float:
 
 def test_walls_in_view_correct_a_drifting_gyro_while_driving() -> None:
     """Spiral 1 and corridors 7 drifted so: the whole heading prior on a drive kept the filter
-    on the gyro's heading (5.2° off after 3 m here), the walls in view could not pull it back."""
+    on the gyro's heading (5.2° off after 3 m here), the walls in view could not pull it back.
+    The heading's walk with time (fifth session) loosens the prior of a slow drive further."""
+    off = {"slam.live.heading_walk_rad_per_sqrt_s": 0.0}
     for seed in (0, 1):
-        assert _drive_heading_error_deg({}, seed) < 4.2
-        assert _drive_heading_error_deg({"slam.live.heading_weight_travel": 1.0}, seed) > 5.0
+        assert _drive_heading_error_deg({}, seed) < 3.0  # measured 2.79 / 2.30°
+        assert _drive_heading_error_deg(off, seed) < 4.2  # 3.14 / 3.58°
+        assert _drive_heading_error_deg({**off, "slam.live.heading_weight_travel": 1.0}, seed) > 5.0
+
+
+def _stand_then_drive_heading_error_deg(overrides: dict, seed: int) -> float:
+    """The live mapper's heading error 1 m after the robot stood still for 30 s while the gyro
+    drifted 0.002 rad/s (3.4° in all; the learnt bias is off), walls in view throughout."""
+    import math
+
+    from slam_synth import scan_at
+
+    cfg = with_overrides(
+        MazebotConfig(),
+        {"slam.live.particles": 10, "slam.live.heading_bias_window_s": 0.0, **overrides},
+    )
+    m = make_mapper("slam", cfg, np.random.default_rng(seed))
+    rng = np.random.default_rng(100 + seed)
+    fov = math.radians(60)
+    t, gyro = 0.0, 0.0
+    true = Pose2D(0.0, 1.0, 0.0)
+    for _ in range(300):  # standing: only the gyro's heading moves
+        m.update(Odometry(t, Pose2D(0.0, 0.0, gyro)), scan_at(true, t, 320, fov, 0.01, rng))
+        t += 0.1
+        gyro += 0.002 * 0.1
+    odom = Pose2D(0.0, 0.0, gyro)
+    for k in range(100):  # 1 m at 0.1 m/s, the gyro right again
+        true = Pose2D(0.01 * (k + 1), 1.0, 0.0)
+        odom = odom.compose(Pose2D(0.01, 0.0, 0.0))
+        p = m.update(Odometry(t, odom), scan_at(true, t, 320, fov, 0.01, rng))
+        t += 0.1
+    return abs(math.degrees(math.remainder(p.yaw_rad, 2 * math.pi)))
+
+
+def test_the_walls_correct_a_heading_that_walked_while_the_robot_stood() -> None:
+    """Stood still, the filter takes no update; the first one after carries the whole walk.
+    With a σ from the distance terms alone (0.06 rad of drift against a box of 4 mrad) the
+    climber could take back only a sliver of it per update."""
+    for seed in (0, 1):
+        now = _stand_then_drive_heading_error_deg({}, seed)
+        old = _stand_then_drive_heading_error_deg(
+            {"slam.live.heading_walk_rad_per_sqrt_s": 0.0}, seed
+        )
+        assert now < 1.0 and old > 2.5  # measured: 0.48 / 0.83° against 3.70 / 3.34°

@@ -57,6 +57,13 @@ class FilterConfig(BaseModel):
     stt: float = Field(0.05, ge=0, description="rotation σ per radian of rotation, rad/rad")
     min_sigma_m: float = Field(0.005, gt=0, description="floor of the translation σ, m")
     min_sigma_rad: float = Field(0.005, gt=0, description="floor of the rotation σ, rad")
+    heading_walk_rad_per_sqrt_s: float = Field(
+        0.0,
+        ge=0,
+        description="the heading's random walk with time (a gyro's angle random walk): the "
+        "rotation σ of an update is also at least this × √(time since the last one); 0 = the "
+        "motion terms alone, rad/√s",
+    )
     usable_range_m: float = Field(
         15.0, gt=0, description="beams longer than this clear free space up to it, no hit, m"
     )
@@ -194,7 +201,10 @@ class FilterConfig(BaseModel):
 # of the odometry, and the climber's steps started inside that tight correction box (third
 # session; docs/benchmarks.md, "Live mapper, third session"). On an update due to travel the
 # heading keeps 0.3 of the prior's weight (fourth session: with all of it the filter followed
-# the gyro's heading in spiral 1 and corridors 7; a turn in place keeps it all).
+# the gyro's heading in spiral 1 and corridors 7; a turn in place keeps it all). The heading's σ
+# is at least the gyro's random walk over the update's time, 0.002 rad/√s (fifth session: at the
+# contest's 0.1 m/s an update of 0.1 m takes 1 s, and the distance terms alone gave half the
+# gyro's walk; docs/benchmarks.md, "Live mapper, fifth session").
 LIVE_DEFAULTS: dict[str, Any] = {
     "particles": 30,
     "threads": 1,
@@ -212,6 +222,7 @@ LIVE_DEFAULTS: dict[str, Any] = {
     "min_sigma_rad": 0.0008,
     "box_steps": True,
     "heading_weight_travel": 0.3,
+    "heading_walk_rad_per_sqrt_s": 0.002,
     "heading_bias_window_s": 120.0,
 }
 

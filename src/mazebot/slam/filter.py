@@ -5,7 +5,8 @@ builds the initial map (shared by all particles) at `initial_pose` (default the 
 origin: the map frame is then the base pose at the first scan). Later scans are processed only
 after `linear_update_m` of travel or `angular_update_rad` of rotation since the last processed
 one (others return False and change nothing). A processed scan: sample each particle's
-odometry motion (gmapping's srr, srt, str, stt), match the scan against the particle's own map
+odometry motion (gmapping's srr, srt, str, stt; the heading's σ at least its random walk over the
+scan stamps' interval, `heading_walk_rad_per_sqrt_s`), match the scan against the particle's own map
 (`matcher.match_all`: hill climbing, optionally with an odometry prior — its heading term
 weighed by `heading_weight_travel` on an update due to travel rather than rotation — never
 further than `max_correction_sigma` σ from the odometry prediction; then the matched pose or a
@@ -37,15 +38,17 @@ from mazebot.slam.tilemap import TilePool, render
 INTEGRATE_CHUNK = 8  # particles per map-update batch
 
 
-def motion_sigma(cfg: FilterConfig, delta: np.ndarray) -> np.ndarray:
-    """σ (x, y, yaw) of the odometry motion model (gmapping's four terms) for one increment."""
+def motion_sigma(cfg: FilterConfig, delta: np.ndarray, dt_s: float = 0.0) -> np.ndarray:
+    """σ (x, y, yaw) of the odometry motion model (gmapping's four terms) for one increment
+    over `dt_s`; the heading's σ is also at least its random walk over that time."""
     trans = math.hypot(delta[0], delta[1])
     rot = abs(delta[2])
+    walk = cfg.heading_walk_rad_per_sqrt_s * math.sqrt(max(dt_s, 0.0))
     return np.array(
         [
             max(cfg.srr * abs(delta[0]) + cfg.str_ * rot, cfg.min_sigma_m),
             max(cfg.srr * abs(delta[1]) + cfg.str_ * rot, cfg.min_sigma_m),
-            max(cfg.stt * rot + cfg.srt * trans, cfg.min_sigma_rad),
+            max(cfg.stt * rot + cfg.srt * trans, cfg.min_sigma_rad, walk),
         ]
     )
 
@@ -70,6 +73,7 @@ class ParticleFilter:
         self.logw = np.zeros(self.n)
         self.path_score = np.zeros(self.n)  # accumulated log weight, inherited on resampling
         self.last_odom: Pose2D | None = None
+        self.last_stamp_s: float | None = None  # the last processed scan's
         self._start = self.poses[0].copy()
         self.hist_poses: list[np.ndarray] = []
         self.hist_parent: list[np.ndarray] = []
@@ -117,14 +121,16 @@ class ParticleFilter:
             self.pool.share_from(0)
         else:
             d = odom_pose.relative_to(self.last_odom)
-            self._predict_and_correct(np.array([d.x_m, d.y_m, d.yaw_rad]), beams)
+            dt_s = 0.0 if self.last_stamp_s is None else scan.stamp_s - self.last_stamp_s
+            self._predict_and_correct(np.array([d.x_m, d.y_m, d.yaw_rad]), beams, dt_s)
             self._integrate(beams, self.poses)
         self.last_odom = odom_pose
+        self.last_stamp_s = scan.stamp_s
         return True
 
-    def _predict_and_correct(self, delta: np.ndarray, beams: Beams) -> None:
+    def _predict_and_correct(self, delta: np.ndarray, beams: Beams, dt_s: float) -> None:
         cfg, n = self.cfg, self.n
-        sig = motion_sigma(cfg, delta)
+        sig = motion_sigma(cfg, delta, dt_s)
         noisy = delta[None, :] + sig[None, :] * self.rng.standard_normal((n, 3))
         predicted = compose_rows(self.poses, noisy)
         prior = compose_rows(self.poses, np.repeat(delta[None, :], n, axis=0))
