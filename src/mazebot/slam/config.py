@@ -204,7 +204,8 @@ class FilterConfig(BaseModel):
 # the gyro's heading in spiral 1 and corridors 7; a turn in place keeps it all). The heading's σ
 # is at least the gyro's random walk over the update's time, 0.002 rad/√s (fifth session: at the
 # contest's 0.1 m/s an update of 0.1 m takes 1 s, and the distance terms alone gave half the
-# gyro's walk; docs/benchmarks.md, "Live mapper, fifth session").
+# gyro's walk; sixth session: ATE 0.024 -> 0.015 m on contest 1-10, 0.071 -> 0.050 m on spirals
+# 1-10; docs/benchmarks.md, "Sixth session: the live mapper's heading walks with time").
 LIVE_DEFAULTS: dict[str, Any] = {
     "particles": 30,
     "threads": 1,
