@@ -23,8 +23,13 @@ import math
 import numba
 import numpy as np
 
+from mazebot.angles import wrap_angle
+
 CHUNK = 16  # slots per chunk
 X0, X1, Y0, Y1, T_MAX = range(5)  # the columns of `boxes`
+
+
+_wrap = numba.njit(cache=True)(wrap_angle)  # `mazebot.angles`, compiled
 
 
 @numba.njit(cache=True)
@@ -95,7 +100,7 @@ def _clear_through(
         dc = math.hypot(cx - lx, cy - ly)
         if dc > rad + 1e-9:
             bc = math.atan2(cy - ly, cx - lx) - yaw - mid
-            bc = (bc + math.pi) % (2 * math.pi) - math.pi
+            bc = _wrap(bc)
             if abs(bc) - math.asin(min(1.0, rad / dc)) > half_fov + inc:
                 continue
         changed = False
@@ -105,7 +110,7 @@ def _clear_through(
             dx, dy = pts[j, 0] - lx, pts[j, 1] - ly
             d = math.hypot(dx, dy)
             b = math.atan2(dy, dx) - yaw - angle_min
-            b = (b + math.pi) % (2 * math.pi) - math.pi  # relative to the first beam
+            b = _wrap(b)  # relative to the first beam
             if b < -0.5 * inc:
                 b += 2 * math.pi
             i = int(round(b / inc))
