@@ -102,6 +102,16 @@ def test_a_fast_spin_with_a_narrow_scan_keeps_the_gyros_heading() -> None:
         assert _spin_heading_error_deg(old, seed) > 2.5  # the previous live heading model
 
 
+def _small_live_mapper(overrides: dict, seed: int):  # type: ignore[no-untyped-def]
+    """The live mapper with 10 particles and the learnt heading bias off, and the scans' noise
+    stream of the same seed."""
+    cfg = with_overrides(
+        MazebotConfig(),
+        {"slam.live.particles": 10, "slam.live.heading_bias_window_s": 0.0, **overrides},
+    )
+    return make_mapper("slam", cfg, np.random.default_rng(seed)), np.random.default_rng(100 + seed)
+
+
 def _drive_heading_error_deg(overrides: dict, seed: int) -> float:
     """The live mapper's heading error after a look around in place (a perfect gyro) and a 3 m
     drive at 0.1 m/s along a room whose walls are in view, the gyro drifting 0.03 rad per
@@ -110,12 +120,7 @@ def _drive_heading_error_deg(overrides: dict, seed: int) -> float:
 
     from slam_synth import scan_at
 
-    cfg = with_overrides(
-        MazebotConfig(),
-        {"slam.live.particles": 10, "slam.live.heading_bias_window_s": 0.0, **overrides},
-    )
-    m = make_mapper("slam", cfg, np.random.default_rng(seed))
-    rng = np.random.default_rng(100 + seed)
+    m, rng = _small_live_mapper(overrides, seed)
     fov = math.radians(60)
     t, yaw = 0.0, 0.0
     for _ in range(53):
@@ -151,12 +156,7 @@ def _stand_then_drive_heading_error_deg(overrides: dict, seed: int) -> float:
 
     from slam_synth import scan_at
 
-    cfg = with_overrides(
-        MazebotConfig(),
-        {"slam.live.particles": 10, "slam.live.heading_bias_window_s": 0.0, **overrides},
-    )
-    m = make_mapper("slam", cfg, np.random.default_rng(seed))
-    rng = np.random.default_rng(100 + seed)
+    m, rng = _small_live_mapper(overrides, seed)
     fov = math.radians(60)
     t, gyro = 0.0, 0.0
     true = Pose2D(0.0, 1.0, 0.0)
