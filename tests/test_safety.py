@@ -245,6 +245,26 @@ def test_a_remembered_contact_blocks_motion_into_it_but_not_turning_or_backing_o
     assert out.state == "ok" and out.twist.linear_x == 0.05
 
 
+def test_driving_back_to_where_a_bumper_closed_is_refused_before_it_closes_again():
+    """A contact point lies 2 cm outside the edge that pressed (`CONTACT_OUT_M`); the blocked
+    rule counts from the edge, so coming back at the near speed it stops short of the pose
+    that pressed (fault-free random 2: the robot drove back into its press five times)."""
+    g = Governor(governor_sections(CFG))
+    grid = free_grid()
+    r = np.full(CFG.laser.beams, 3.0)
+    r[200:440] = np.nan  # too close to see
+    g.step(obs(0.0, scan=make_scan(0.0, ranges=r), bumpers=(False, True, False)), grid, FAST, 0.0)
+    g.step(obs(0.1, scan=make_scan(0.1, ranges=r)), grid, Twist(-0.099, 0.0), 0.1)
+    back = Pose2D(-0.03, 0.0, 0.0)  # backed off 3 cm, coming forward again at the near speed
+    out = g.step(obs(0.2, pose=back, scan=make_scan(0.2, ranges=r)), grid, Twist(0.099, 0.0), 0.2)
+    assert out.state == "blocked" and out.twist.linear_x == 0.0
+    further = Pose2D(-0.15, 0.0, 0.0)  # from further back it may come nearer, slowly
+    out = g.step(
+        obs(0.3, pose=further, scan=make_scan(0.3, ranges=r)), grid, Twist(0.099, 0.0), 0.3
+    )
+    assert out.state != "blocked" and out.twist.linear_x > 0.0
+
+
 def test_a_wall_seen_moments_ago_beside_the_view_blocks_an_arc_into_it():
     g = Governor(governor_sections(CFG))
     grid = free_grid()

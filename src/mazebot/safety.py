@@ -58,6 +58,7 @@ from typing import Any
 
 import numpy as np
 
+from mazebot.contacts import CONTACT_OUT_M
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Observation, Pose2D, Twist
 from mazebot.obstacle_memory import (
@@ -157,7 +158,8 @@ class Governor:
     ) -> tuple[float, float]:
         """(along, here): the least room left over the stopping distance of speed `v`, and
         where it stands — the edge's distance to the current scan, the contacts and the scan
-        returns of the last ``contact_memory_s`` less ``contact_margin_m``, and the centre's
+        returns of the last ``contact_memory_s`` less ``contact_margin_m`` (a contact counted from
+        the edge that pressed, `CONTACT_OUT_M` inside its point), and the centre's
         distance to an occupied map cell's centre less ``map_pass_m`` (the planners' own
         passability: `map_pass_margin_m`); negative: too near."""
         c = self.config
@@ -170,7 +172,10 @@ class Governor:
                 obs, grid, length, curv, t_s, stop + c.safety.contact_margin_m,
                 c.safety.contact_memory_s,
             )  # fmt: skip
-            points = min(d.scan_m, d.memory_m, d.contacts_m) - r - c.safety.contact_margin_m
+            # a contact point lies CONTACT_OUT_M outside the edge that pressed: measured from
+            # the edge itself, so the pose that pressed is refused, not only what lies beyond it
+            touched = d.contacts_m - CONTACT_OUT_M
+            points = min(d.scan_m, d.memory_m, touched) - r - c.safety.contact_margin_m
             out.append(min(points, map_pass_margin_m(d.map_occupied_m, grid, c.safety.map_pass_m)))
         return out[0], out[1]
 
