@@ -38,7 +38,9 @@ the twist to send and why. Guarantees, in priority order:
    route by (`mazebot.obstacle_memory.map_pass_margin_m`; `nbv`'s lethal distance is this
    number), so that a gap they plan through is never refused by the map,
    and nearer than it is now (by 5 mm), is refused; turning in place is allowed (the disc sweeps nothing).
-   The contacts are where a bumper closed (`mazebot.obstacle_memory`). Forward motion blocked
+   The contacts are where a bumper closed (`mazebot.obstacle_memory`), counted from the edge
+   that pressed (a contact point lies `CONTACT_OUT_M` outside it): the pose that pressed is
+   refused coming back, not only what lies beyond it. Forward motion blocked
    names the bumper that would close (``blocked_bumper`` in the telemetry: left for a tight
    left arc, right for a tight right one, else centre); the Brain shows it pressed to the
    strategy on the next tick, so that a strategy's own bump handling (back off, turn, remember
