@@ -288,7 +288,7 @@ class ExplorerNode:
             self.out.grid(self.brain.mapper.grid(), stamp)
 
     def _publish_tf(self, _event: Any) -> None:
-        if self.brain is None:
+        if self.brain is None or self.rospy.is_shutdown():
             return
         with self.lock:
             pose, odom_frame = self.map_odom, self.frames[0]
@@ -296,7 +296,11 @@ class ExplorerNode:
         if self.last_tf_stamp is not None and stamp <= self.last_tf_stamp:
             return  # simulated time moves in steps: one transform per stamp (tf2 drops repeats)
         self.last_tf_stamp = stamp
-        self.out.map_odom(pose, odom_frame, stamp)
+        try:
+            self.out.map_odom(pose, odom_frame, stamp)
+        except self.rospy.exceptions.ROSException:  # the topic closed as rospy shuts down
+            if not self.rospy.is_shutdown():
+                raise
 
     # -- the end: stop, save ----------------------------------------------------------------
     def end(self, reason: str) -> None:
