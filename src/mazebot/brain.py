@@ -303,10 +303,8 @@ class Brain:
             strategy_obs = obs if seen_bumpers == bumpers else replace(obs, bumpers=seen_bumpers)
             if self.governed:  # the bump layer first, so the strategy queries this tick's bump
                 # no contact points for a bumper judged stuck: nothing is there
-                real: tuple[bool, bool, bool] = (
-                    bumpers[0] and not self.guard.stuck[0], bumpers[1] and not self.guard.stuck[1],
-                    bumpers[2] and not self.guard.stuck[2],
-                )  # fmt: skip
+                (pl, pc, pr), (sl, sc, sr) = bumpers, self.guard.stuck
+                real = (pl and not sl, pc and not sc, pr and not sr)
                 self.governor.memory.contacts.observe(
                     obs.odom.pose, obs.pose, real, seen_bumpers, obs.scan, obs.scan_is_new, t_s
                 )

@@ -166,13 +166,14 @@ class ObstacleMemory:
             ranges = np.asarray(scan.ranges, dtype=np.float64)
             self._now = scan_points(ranges, self.geometry, p.x_m, p.y_m, p.yaw_rad)
             self._now_t = np.zeros(len(self._now))
+            g, c, sn = self.geometry, math.cos(p.yaw_rad), math.sin(p.yaw_rad)
+            laser = Pose2D(p.x_m + c * g.mount_x_m, p.y_m + sn * g.mount_x_m, p.yaw_rad)
             if scan_is_new and self.scans.horizon_s > 0 and self.clear_margin_m is not None:
-                g, c, sn = self.geometry, math.cos(p.yaw_rad), math.sin(p.yaw_rad)
-                laser = (p.x_m + c * g.mount_x_m, p.y_m + sn * g.mount_x_m, p.yaw_rad)
                 beams = (scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max)
                 self.cleared += self.scans.clear_seen_through(
-                    t_s, laser, ranges, beams, self.clear_margin_m, self.clear_width_m
-                )
+                    t_s, (laser.x_m, laser.y_m, laser.yaw_rad), ranges, beams,
+                    self.clear_margin_m, self.clear_width_m,
+                )  # fmt: skip
             if scan_is_new and self.scans.horizon_s > 0:
                 kept = self._now[:: self.scan_stride]
                 found = np.isfinite(kept[:, 0])
@@ -183,8 +184,6 @@ class ObstacleMemory:
                     found &= measured
                 self.scans.add(t_s, kept[found])
             if scan_is_new and self.seen.horizon_s > 0:
-                g, c, sn = self.geometry, math.cos(p.yaw_rad), math.sin(p.yaw_rad)
-                laser = Pose2D(p.x_m + c * g.mount_x_m, p.y_m + sn * g.mount_x_m, p.yaw_rad)
                 self.seen.mark(t_s, laser, scan)
         else:
             self._now, self._now_t = np.zeros((0, 2)), np.zeros(0)
