@@ -116,7 +116,7 @@ class ArcGuard:
             return out
         v = np.asarray(self.views)
         dx, dy = ox[:, None] - v[None, :, 1], oy[:, None] - v[None, :, 2]
-        bearing = np.abs(np.angle(np.exp(1j * (np.arctan2(dy, dx) - v[None, :, 3]))))
+        bearing = np.abs(wrap_angle(np.arctan2(dy, dx) - v[None, :, 3]))
         near = np.hypot(dx, dy) <= self.geometry.range_min_m + self.memory.seen.resolution_m
         return np.any(near & (bearing <= self.fov_half_rad), axis=1)
 
