@@ -43,6 +43,13 @@ class Pose2D:
         """base⁻¹ ⊕ self: this pose seen from `base`."""
         return base.inverse().compose(self)
 
+    def ahead(self, dist_m: float) -> Pose2D:
+        """The pose `dist_m` along the heading (negative: behind), same heading: where a sensor
+        mounted on the robot's axis sits (the laser at `laser.mount_x_m`). The heading is kept
+        as it is, not re-wrapped (unlike `compose`)."""
+        c, s = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
+        return Pose2D(self.x_m + c * dist_m, self.y_m + s * dist_m, self.yaw_rad)
+
 
 @dataclass(frozen=True, slots=True)
 class Twist:

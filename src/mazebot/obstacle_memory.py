@@ -166,8 +166,7 @@ class ObstacleMemory:
             ranges = np.asarray(scan.ranges, dtype=np.float64)
             self._now = scan_points(ranges, self.geometry, p.x_m, p.y_m, p.yaw_rad)
             self._now_t = np.zeros(len(self._now))
-            g, c, sn = self.geometry, math.cos(p.yaw_rad), math.sin(p.yaw_rad)
-            laser = Pose2D(p.x_m + c * g.mount_x_m, p.y_m + sn * g.mount_x_m, p.yaw_rad)
+            laser = p.ahead(self.geometry.mount_x_m)
             if scan_is_new and self.scans.horizon_s > 0 and self.clear_margin_m is not None:
                 beams = (scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max)
                 self.cleared += self.scans.clear_seen_through(

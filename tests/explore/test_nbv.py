@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from mazebot.config import MazebotConfig
-from mazebot.explore.nbv import sweep_angle
 from mazebot.explore.nbv_looks import LookLedger
+from mazebot.explore.nbv_motion import sweep_angle
 from mazebot.explore.nbv_plan import PlanParams, plan_views
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Observation, Odometry, Pose2D

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from mazebot.config import MazebotConfig
-from mazebot.explore.nbv_escape import escape_heading, occupied_near
+from mazebot.explore.nbv_escape import escape_heading, occupied_near, surroundings
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Observation, Odometry, Pose2D
 from mazebot.plugins import make_strategy
@@ -46,6 +46,22 @@ def test_occupied_near_lists_only_the_cells_in_reach() -> None:
     g = OccupancyGrid(0.05, -1.0, -1.0, d)
     pts = occupied_near(g, Pose2D(0.0, 0.0, 0.0), 0.45)
     assert pts.shape == (1, 2) and pts[0] == pytest.approx([0.225, 0.025])
+
+
+def test_surroundings_puts_cells_contacts_and_odometry_returns_in_one_map_frame() -> None:
+    d = np.zeros((40, 40), np.int8)
+    d[20, 24] = 100  # the cell centred (0.225, 0.025) in the map
+    g = OccupancyGrid(0.05, -1.0, -1.0, d)
+    pose = Pose2D(0.0, 0.0, math.pi / 2)  # the map says the robot faces +y
+    odom = Pose2D(5.0, 5.0, 0.0)  # odometry says it faces +x: the frames differ by 90°
+    contacts = np.array([[0.0, -0.2]])
+    ahead_in_odom = np.array([[0.3, 0.0]])  # a return 0.3 m ahead, as odometry saw it
+    pts = surroundings(g, pose, odom, contacts, ahead_in_odom, 0.45)
+    assert pts.shape == (3, 2)
+    assert pts[0] == pytest.approx([0.225, 0.025])
+    assert pts[1] == pytest.approx([0.0, -0.2])
+    assert pts[2] == pytest.approx([0.0, 0.3], abs=1e-12)  # ahead is +y in the map frame
+    assert surroundings(g, pose, odom, np.zeros((0, 2)), np.zeros((0, 2)), 0.45).shape == (1, 2)
 
 
 def _obs(t: float, bumpers: tuple[bool, bool, bool]) -> Observation:

@@ -7,8 +7,8 @@ import math
 
 import numpy as np
 
-from mazebot.explore.nbv import clear_chord
 from mazebot.explore.nbv_guard import ArcGuard
+from mazebot.explore.nbv_motion import clear_chord
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Observation, Odometry, Pose2D, Twist
 from mazebot.sections import LaserConfig

@@ -29,9 +29,9 @@ passages. It
 - says "done" when no reachable view would reveal `min_gain_cells` unknown cells, with the
   contacts forgotten (they are kept `contact_memory_s` anyway: a bump in a narrow gap must not
   close the way in), after one more full look confirmed it;
-- steers clear of what it saw: the pursuit target is the farthest route point whose chord keeps
-  the route's clearance (no cutting round a wall end), and every arc is checked against the
-  map, the contacts and the last scans beside the 60° view (`mazebot.explore.nbv_guard`).
+- steers clear of what it saw: no cutting round a wall end (`mazebot.explore.nbv_motion`), and
+  every arc checked against the map, the contacts and the last scans beside the 60° view
+  (`mazebot.explore.nbv_guard`).
 """
 
 from __future__ import annotations
@@ -44,9 +44,10 @@ import numpy as np
 from mazebot.explore.base import StrategyOutput, route_telemetry
 from mazebot.explore.bumps import BumpView
 from mazebot.explore.config import NbvConfig
-from mazebot.explore.nbv_escape import escape_heading, occupied_near
+from mazebot.explore.nbv_escape import escape_heading, surroundings
 from mazebot.explore.nbv_guard import ArcGuard
 from mazebot.explore.nbv_looks import LookLedger
+from mazebot.explore.nbv_motion import clear_chord, sweep_angle
 from mazebot.explore.nbv_plan import PlanParams, View, ViewPlan, plan_views
 from mazebot.explore.nbv_refusals import RefusalLedger
 from mazebot.mapping.grid import OccupancyGrid
@@ -54,50 +55,6 @@ from mazebot.msgs import Observation, Twist, wrap_angle
 from mazebot.obstacle_memory import ObstacleMemory
 from mazebot.safety_config import SafetyConfig
 from mazebot.sections import LaserConfig, RobotConfig
-
-
-def sweep_angle(gains: np.ndarray, yaw_rad: float, fov_half_rad: float) -> float:
-    """The signed in-place rotation (rad) that brings every direction with a gain into view,
-    turning the shorter way; 0 when all are in view already. `gains[k]` is for world angle
-    k·2π/len(gains)."""
-    n = len(gains)
-    ks = np.flatnonzero(gains > 0)
-    if len(ks) == 0:
-        return 0.0
-    rel = np.array([wrap_angle(k * 2 * math.pi / n - yaw_rad) for k in ks])
-    out = np.abs(rel) > fov_half_rad
-    if not out.any():
-        return 0.0
-    ccw = float(np.max(np.mod(rel[out], 2 * math.pi))) - fov_half_rad
-    cw = float(np.max(np.mod(-rel[out], 2 * math.pi))) - fov_half_rad
-    return ccw if ccw <= cw else -cw
-
-
-def clear_chord(
-    plan: ViewPlan,
-    x_m: float,
-    y_m: float,
-    pts: np.ndarray,
-    k: int,
-    j: int,
-    c_now_m: float,
-    lethal_m: float,
-) -> int:
-    """The farthest route point in `pts[k+1..j]` whose straight chord from the robot keeps the
-    clearance of the route up to it (2 cm slack; never less than lethal_m, nor than the robot's
-    own clearance now): pure pursuit must not cut the corner round a wall end."""
-    cl = np.array([plan.obstacle_clearance_at(float(x), float(y)) for x, y in pts[k : j + 1]])
-    route_min = np.minimum.accumulate(cl)
-    for jj in range(j, k, -1):
-        need = min(float(route_min[jj - k]) - 0.02, max(c_now_m, lethal_m))
-        ex, ey = float(pts[jj, 0]) - x_m, float(pts[jj, 1]) - y_m
-        n = int(math.hypot(ex, ey) / 0.025)
-        if all(
-            plan.obstacle_clearance_at(x_m + ex * i / n, y_m + ey * i / n) >= need
-            for i in range(2, n + 1)
-        ):
-            return jj
-    return min(k + 1, len(pts) - 1)
 
 
 class NbvExplorer:
@@ -362,13 +319,11 @@ class NbvExplorer:
         return twist
 
     def _new_press(self, obs: Observation) -> bool:
-        """Whether a press calls for a back-off: the bumpers were released since the last
-        one began, or they are still pressed where it began (backing off went nowhere: the
-        pinned case, `_pinned`). A press held while the back-off moved the robot away is not
-        backed off again: a real contact releases once the robot backs away from it, so what
-        still presses is a stuck bumper or a wall alongside — backing on drives blind into
-        whatever is behind (stuck-bumper random maze 4, seed 1: 0.5 m back over 5 s into a
-        wall, main c5bf574)."""
+        """Whether a press calls for a back-off: the bumpers were released since the last one
+        began, or are still pressed where it began (backing off went nowhere: `_pinned`). A
+        press held while the back-off moved the robot is a stuck bumper or a wall alongside, not
+        backed off again: backing on drives blind (stuck-bumper random 4, seed 1: 0.5 m back
+        into a wall, main c5bf574)."""
         if self.held_from is None:
             return True
         p = obs.pose
@@ -394,17 +349,8 @@ class NbvExplorer:
         out `escape_m`."""
         c, p = self.cfg, obs.pose
         reach = c.escape_reach_m
-        pts = [occupied_near(grid, p, reach) - (p.x_m, p.y_m)]
-        cts = self.contacts.array()
-        if len(cts):
-            pts.append(cts - (p.x_m, p.y_m))
-        rel = self.guard.returns_near(obs.odom.pose, reach)
-        if len(rel):  # robot-relative in the odometry frame: rotate into the map frame
-            a = p.yaw_rad - obs.odom.pose.yaw_rad
-            ca, sa = math.cos(a), math.sin(a)
-            pts.append(np.column_stack([ca * rel[:, 0] - sa * rel[:, 1],
-                                        sa * rel[:, 0] + ca * rel[:, 1]]))  # fmt: skip
-        allp = np.concatenate(pts) if pts else np.zeros((0, 2))
+        near = self.guard.returns_near(obs.odom.pose, reach)
+        allp = surroundings(grid, p, obs.odom.pose, self.contacts.array(), near, reach)
         yaw = escape_heading(allp, self.contacts.radius_m, reach, wrap_angle(p.yaw_rad + math.pi))
         self.escape = (yaw, p.x_m, p.y_m, t_s + c.escape_s)
         self.goal, self.path, self.mode = None, [], "plan"

@@ -5,7 +5,8 @@ behind) can have every forward and backward motion refused by the governor's `bl
 while turning on the spot stays allowed. Backing off after the stand-in bump then goes nowhere,
 the route points back into the wedge, and the run stands still to the time limit (random
 maze 32: 120 s of alternating "bumper" and "exploring" at one pose). `escape_heading` gives the
-direction to face before driving out: the sum of unit vectors pointing away from every point
+direction to face before driving out (`surroundings` gathers what is near: map cells,
+contacts, remembered returns, in one frame): the sum of unit vectors pointing away from every point
 nearer than `reach_m`, weighted by the inverse square of the edge gap, so the nearest contact
 dominates and a wedge's two sides cancel to its open mouth. Pure: points in, an angle out.
 """
@@ -51,3 +52,26 @@ def escape_heading(
     if math.hypot(vx, vy) < 1e-3 * float(np.sum(wgt * dn)):
         return fallback_rad
     return math.atan2(vy, vx)
+
+
+def surroundings(
+    grid: OccupancyGrid,
+    pose: Pose2D,
+    odom_pose: Pose2D,
+    contacts_xy: np.ndarray,
+    returns_rel: np.ndarray,
+    reach_m: float,
+) -> np.ndarray:
+    """Everything near the robot as offsets from it in the map frame, shape (n, 2): the occupied
+    map cells within `reach_m`, the contacts (map frame, shape (k, 2)) and the remembered
+    returns (`returns_rel`: offsets in the odometry frame at `odom_pose`, rotated here into the
+    map frame at `pose`)."""
+    pts = [occupied_near(grid, pose, reach_m) - (pose.x_m, pose.y_m)]
+    if len(contacts_xy):
+        pts.append(contacts_xy - (pose.x_m, pose.y_m))
+    if len(returns_rel):
+        a = pose.yaw_rad - odom_pose.yaw_rad
+        ca, sa = math.cos(a), math.sin(a)
+        rx, ry = returns_rel[:, 0], returns_rel[:, 1]
+        pts.append(np.column_stack([ca * rx - sa * ry, sa * rx + ca * ry]))
+    return np.concatenate(pts)

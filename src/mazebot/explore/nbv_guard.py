@@ -101,8 +101,8 @@ class ArcGuard:
         horizon = self.memory.seen.horizon_s
         if horizon <= 0:
             return
-        c, sn = math.cos(p.yaw_rad), math.sin(p.yaw_rad)
-        self.views.append((t_s, p.x_m + c * self.mount_x_m, p.y_m + sn * self.mount_x_m, p.yaw_rad))
+        laser = p.ahead(self.mount_x_m)
+        self.views.append((t_s, laser.x_m, laser.y_m, laser.yaw_rad))
         while self.views and self.views[0][0] < t_s - horizon:
             self.views.pop(0)
 

@@ -135,8 +135,8 @@ class MapView:
         return out
 
     def _scan(self, d: ImageDraw.ImageDraw, scan: LaserScan, pose: Pose2D, px, py) -> None:
-        c, s = math.cos(pose.yaw_rad), math.sin(pose.yaw_rad)
-        lx, ly = pose.x_m + c * self.mount_x_m, pose.y_m + s * self.mount_x_m
+        laser = pose.ahead(self.mount_x_m)
+        lx, ly = laser.x_m, laser.y_m
         r = np.asarray(scan.ranges, dtype=np.float64)
         a = pose.yaw_rad + scan.angles_rad
         ok = np.isfinite(r) & (r > 0)

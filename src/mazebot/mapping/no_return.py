@@ -32,8 +32,8 @@ def believable(scan: LaserScan, pose: Pose2D, mount_x_m: float, grid: OccupancyG
     inf = np.flatnonzero(r == np.inf)
     if len(inf) == 0:
         return scan
-    cy, sy = math.cos(pose.yaw_rad), math.sin(pose.yaw_rad)
-    ox, oy = pose.x_m + cy * mount_x_m, pose.y_m + sy * mount_x_m
+    laser = pose.ahead(mount_x_m)
+    ox, oy = laser.x_m, laser.y_m
     step = 0.5 * grid.resolution_m
     out = r.copy()
     for i in inf:

@@ -36,8 +36,8 @@ class LogOddsMap:
         self._cache: OccupancyGrid | None = None
 
     def integrate(self, pose: Pose2D, scan: LaserScan) -> None:
-        c, s = math.cos(pose.yaw_rad), math.sin(pose.yaw_rad)
-        lx, ly = pose.x_m + self.mount_x_m * c, pose.y_m + self.mount_x_m * s
+        laser = pose.ahead(self.mount_x_m)
+        lx, ly = laser.x_m, laser.y_m
         ranges = np.asarray(scan.ranges, dtype=np.float64)
         used = integrate_scan(
             self.log_odds, self.origin_m, self.origin_m, self.resolution_m, lx, ly, pose.yaw_rad,

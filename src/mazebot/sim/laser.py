@@ -7,8 +7,6 @@ ahead of the base centre (negative: behind) with the base's heading. Ranges outs
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from mazebot.msgs import LaserScan, Pose2D
@@ -37,8 +35,8 @@ class Laser:
 
     def origin(self, pose: Pose2D) -> tuple[float, float]:
         """The laser's position in the world for a base pose."""
-        m = self.config.mount_x_m
-        return pose.x_m + m * math.cos(pose.yaw_rad), pose.y_m + m * math.sin(pose.yaw_rad)
+        laser = pose.ahead(self.config.mount_x_m)
+        return laser.x_m, laser.y_m
 
     def scan(self, pose: Pose2D, stamp_s: float, rng: np.random.Generator) -> LaserScan:
         c = self.config
