@@ -8,9 +8,13 @@ from pathlib import Path
 
 import numpy as np
 
+from mazebot.brain import Brain
 from mazebot.config import MazebotConfig, with_overrides
-from mazebot.msgs import Pose2D
+from mazebot.mapping.trust import TrustReport
+from mazebot.msgs import Odometry, Pose2D, Twist
+from mazebot.relocalise import RelocResult
 from mazebot.runner import Episode, RunSpec
+from mazebot.sim.laser import scan_from_config
 from mazebot.world.model import Box, World
 from mazebot.world.resolve import resolve_world
 
@@ -178,3 +182,42 @@ def test_an_odometry_jump_during_the_turn_does_not_restart_it(tmp_path: Path) ->
     r = ep.brain.relocalisations[0]
     assert r["restarts"] == [] and r["accepted"] and r["t_s"] < 25.0
     assert r["error_m"] < 0.1 and ep.brain.maps_lost == []
+
+
+def _lost_after_a_relocalisation(found: Pose2D) -> Brain:
+    """A Brain whose map check says "lost" on every tick, re-localised once to `found`."""
+    brain = Brain(MazebotConfig(), None, "odom", seed=1)
+    scan = scan_from_config(brain.config.laser, 0.0, np.full(brain.config.laser.beams, 3.0))
+    brain.sense(Odometry(0.0, Pose2D()), scan)
+    lost = TrustReport("lost", 0.45, "45 % of the returns fall on mapped free space for 2.0 s")
+    brain.trust.update = lambda *a, **k: lost  # type: ignore[method-assign]
+    brain.reloc.start(0.0, Pose2D(), brain.pose, brain.mapper.grid())
+
+    def solve(odom_pose: Pose2D) -> RelocResult:
+        brain.reloc.active = False
+        return RelocResult(True, found, found, 0.8, 0.5, 0.05, 300, 360.0, "re-localised")
+
+    brain.reloc.solve = solve  # type: ignore[method-assign]
+    assert brain._relocalise(1.0, "lost") is None
+    return brain
+
+
+def test_a_relocalisation_that_confirms_the_pose_keeps_the_map_and_redraws_it() -> None:
+    """Random 17, seed 2, ghosts (ae35271): the turn found the pose it started from (0.02 m
+    off the truth), the face that contradicted the map still did, and the next loss threw the
+    complete map away. Confirmed in place, contradictions only raise doubt for map_repair_s
+    (the robot creeps on and the mapper redraws), and a later loss re-localises again."""
+    brain = _lost_after_a_relocalisation(Pose2D(0.03, -0.02, 0.02))
+    stop = (False, False, False)
+    d = brain.decide(2.0, Odometry(2.0, Pose2D()), stop, command=Twist(0.2, 0.0))
+    assert brain.maps_lost == [] and not brain.reloc.active
+    assert d.governor.state != "map_suspect" and d.twist.linear_x > 0
+    repair_s = brain.config.recovery.map_repair_s
+    brain.decide(1.0 + repair_s + 0.1, Odometry(2.0, Pose2D()), stop, command=Twist(0.2, 0.0))
+    assert brain.maps_lost == [] and brain.reloc.active  # lost again later: another search
+
+
+def test_a_relocalisation_elsewhere_is_still_unconfirmed_and_the_next_loss_a_new_map() -> None:
+    brain = _lost_after_a_relocalisation(Pose2D(0.6, 0.0, 0.3))
+    brain.decide(2.0, Odometry(2.0, Pose2D()), (False, False, False), command=Twist(0.2, 0.0))
+    assert len(brain.maps_lost) == 1

@@ -124,6 +124,7 @@ class Brain:
         self._scan_is_new = False
         self._odom_fault: str | None = None
         self._lost_reason = ""
+        self._repair_until_s = -math.inf  # a re-localisation confirmed the pose: map redrawn
         self._reloc_unconfirmed = False  # accepted, and no scan has agreed with the map since
         self.maps_lost: list[dict[str, Any]] = []  # {"t_s", "reason"} per lost map
         self.reloc = Relocaliser(rc, config.laser.mount_x_m)
@@ -228,10 +229,18 @@ class Brain:
             lost = f"{reason}; re-localisation failed ({res.reason})"
             self._lose_map(t_s, lost)
             return lost
+        rc = self.config.recovery
+        off = res.pose.relative_to(self.pose)
+        in_place = math.hypot(off.x_m, off.y_m) <= rc.reloc_in_place_m and abs(
+            off.yaw_rad
+        ) <= math.radians(rc.reloc_in_place_deg)
         self.mapper.relocalise(res.pose, self.odom)
         self.pose = res.pose
         self.trust.reset()
-        self._reloc_unconfirmed = True
+        if in_place:  # the pose was right: what contradicted it is the map's, redrawn on the way
+            self._repair_until_s = t_s + rc.map_repair_s
+        else:
+            self._reloc_unconfirmed = True
         if self.strategy is not None:
             self.strategy.reset(self._streams.strategy)
         return None
@@ -269,6 +278,15 @@ class Brain:
         """Decide on the last sensed messages (`odom` is used only before the first `sense`).
         A `command` stands in for the strategy's twist; the governor filters it all the same."""
         trust: TrustReport = self.trust.update(t_s, None, self.pose, self.mapper.grid())
+        if (
+            t_s < self._repair_until_s
+            and trust.state in ("suspect", "lost")
+            and not self.trust.moved
+        ):
+            self.trust.reset()  # the pose is confirmed; the map is being redrawn
+            trust = TrustReport("doubt", trust.contradicting_frac,
+                                f"{trust.reason.split(':')[0]}: the map is redrawn where the "
+                                "re-localisation confirmed the pose", trust.doubt_frac)  # fmt: skip
         lost = None
         if self.reloc.active and self.reloc.gathered(t_s):
             lost = self._relocalise(t_s, self._lost_reason)

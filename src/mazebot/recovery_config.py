@@ -86,6 +86,19 @@ class RecoveryConfig(BaseModel):
     map_lost_hold_s: float = Field(
         1.0, ge=0, description="stand still this long after declaring the map lost, s"
     )
+    reloc_in_place_m: float = Field(
+        0.1,
+        ge=0,
+        description="a re-localisation landing this near the pose it started from confirms the "
+        "pose: the map is what is wrong there, m",
+    )
+    reloc_in_place_deg: float = Field(5.0, ge=0, description="…and within this heading, deg")
+    map_repair_s: float = Field(
+        20.0,
+        ge=0,
+        description="after a re-localisation confirmed the pose, contradictions only raise doubt "
+        "this long (the mapper redraws the part the map holds wrong), s",
+    )
     reloc_enabled: bool = Field(
         True, description="on a lost map, try to re-localise in it before starting a new one"
     )
