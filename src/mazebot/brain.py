@@ -20,6 +20,8 @@ first tries to re-localise in it (`mazebot.relocalise`: a turn in place, a globa
 its scans against the frozen map, the turn started again when the scan check says the robot
 was moved during it; `relocalisations` records every attempt with its restarts); only when
 that fails does it say the map is lost (`maps_lost`), start a new map and restart the strategy.
+A re-localisation that finds the pose where it already was says the map is wrong there, not the
+pose: the map is kept and redrawn (`recovery.map_repair_s`).
 """
 
 from __future__ import annotations
