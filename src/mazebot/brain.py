@@ -232,10 +232,9 @@ class Brain:
             self._lose_map(t_s, lost)
             return lost
         rc = self.config.recovery
-        off = res.pose.relative_to(self.pose)
-        in_place = math.hypot(off.x_m, off.y_m) <= rc.reloc_in_place_m and abs(
-            off.yaw_rad
-        ) <= math.radians(rc.reloc_in_place_deg)
+        off = res.pose.relative_to(self.pose)  # the found pose against the dead-reckoned one
+        near = math.hypot(off.x_m, off.y_m) <= rc.reloc_in_place_m
+        in_place = near and abs(off.yaw_rad) <= math.radians(rc.reloc_in_place_deg)
         self.mapper.relocalise(res.pose, self.odom)
         self.pose = res.pose
         self.trust.reset()
@@ -286,9 +285,8 @@ class Brain:
             and not self.trust.moved
         ):
             self.trust.reset()  # the pose is confirmed; the map is being redrawn
-            trust = TrustReport("doubt", trust.contradicting_frac,
-                                f"{trust.reason.split(':')[0]}: the map is redrawn where the "
-                                "re-localisation confirmed the pose", trust.doubt_frac)  # fmt: skip
+            why = f"{trust.reason} — but the re-localisation confirmed the pose: map redrawn"
+            trust = TrustReport("doubt", trust.contradicting_frac, why, trust.doubt_frac)
         lost = None
         if self.reloc.active and self.reloc.gathered(t_s):
             lost = self._relocalise(t_s, self._lost_reason)
