@@ -50,13 +50,23 @@ def _ratio(xs: list[float]) -> str:
     return " / ".join("—" if math.isinf(x) else f"{x:.1f}" for x in (med, worst))
 
 
+def _step(rs: list[dict[str, Any]]) -> str:
+    """The strategy's step: CPU mean / worst, wall worst in brackets (rows from before the CPU
+    fields: wall only, marked so)."""
+    wall = f"{max(r['step_max_ms'] for r in rs):.0f}"
+    if any("step_cpu_mean_ms" not in r for r in rs):
+        return f"wall {statistics.fmean(r['step_mean_ms'] for r in rs):.1f} / {wall}"
+    cpu_mean = statistics.fmean(r["step_cpu_mean_ms"] for r in rs)
+    return f"{cpu_mean:.1f} / {max(r['step_cpu_max_ms'] for r in rs):.0f} ({wall})"
+
+
 def table(rows: list[dict[str, Any]]) -> str:
     head = (
         "| class | strategy | mapper | runs | coverage median / worst | runs ≥ 0.99 | "
         "done < 0.99 | t95/bound median / worst | t95/rule bound median / worst | "
         "collisions: runs with 0 / worst | violations / penetration max m | "
         "mean speed m/s median / worst | rule's speed on the route m/s median | "
-        "ticks > 0.11 m/s median | step ms mean / worst |\n"
+        "ticks > 0.11 m/s median | step ms CPU mean / worst (wall worst) |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
     )
     lines = []
@@ -84,8 +94,7 @@ def table(rows: list[dict[str, Any]]) -> str:
             f"{_med_worst(sp, min)} | "
             f"{f'{statistics.median(rsp):.3f}' if rsp else '—'} | "
             f"{statistics.median(r['fast_share'] for r in rs):.2f} | "
-            f"{statistics.fmean(r['step_mean_ms'] for r in rs):.1f} / "
-            f"{max(r['step_max_ms'] for r in rs):.0f} |"
+            f"{_step(rs)} |"
         )
     return head + "\n".join(lines) + "\n"
 

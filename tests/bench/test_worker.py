@@ -4,6 +4,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+from mazebot.bench import worker
 from mazebot.bench.local import LocalPool
 from mazebot.bench.suite import build_suite
 from mazebot.bench.worker import TIMING_FIELDS, run_job
@@ -42,6 +43,9 @@ def test_a_row_holds_the_runs_measures_and_no_per_tick_data(tmp_path: Path) -> N
     assert 0.10 <= row["rule_route_speed_mps"] <= 0.25
     assert 0.0 < row["mean_speed_mps"] <= 0.25 and 0.0 <= row["fast_share"] <= 1.0
     assert 0.0 < row["step_mean_ms"] <= row["step_max_ms"] and row["cpu_s"] > 0
+    # this thread's CPU time in a step never exceeds the step's wall time (1 ms of clock slack)
+    assert 0.0 < row["step_cpu_mean_ms"] <= row["step_cpu_max_ms"] <= row["step_max_ms"] + 1.0
+    assert ("wander", "odom") in worker._warmed  # kernels warmed once, before the timed run
     assert _strip(run_job(job)) == _strip(row)  # identical job, identical row
     assert not any(tmp_path.iterdir())  # nothing written without --keep
 

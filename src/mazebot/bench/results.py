@@ -74,6 +74,8 @@ TIMING_FIELDS = (
     "cpu_s",
     "step_mean_ms",
     "step_max_ms",
+    "step_cpu_mean_ms",
+    "step_cpu_max_ms",
     "host",
     "pid",
 )  # where and how fast: not part of a run's result

@@ -3,7 +3,7 @@
 `run_job` never raises for a run that fails: the row says `status: failed` with a one-line
 reason, and the sweep goes on. Rows hold no per-tick data: the final measures of `run.json`,
 the end reason, robot and wall time, the lower bound on t95 (`mazebot bound`) and t95 over it,
-motion statistics, the strategy's step time, and coverage every `SERIES_DT_S` of robot time
+motion statistics, the strategy's step time (wall and CPU; kernels warmed up first), and coverage every `SERIES_DT_S` of robot time
 (for the coverage bands). Everything in a row except `TIMING_FIELDS` is a function of the job alone:
 identical jobs give identical rows on any backend. `--keep` adds the run's outputs on disk.
 """
@@ -24,7 +24,7 @@ from mazebot.runner import TRAJECTORY_COLUMNS
 
 if TYPE_CHECKING:
     from mazebot.eval.truth import GroundTruth
-    from mazebot.runner import Episode, RunResult
+    from mazebot.runner import Episode, RunResult, RunSpec
 
 SERIES_DT_S = 5.0
 KEEP_CHOICES = ("none", "telemetry", "maps", "all")
@@ -117,11 +117,13 @@ def motion_stats(trajectory: np.ndarray) -> dict[str, float]:
 
 
 class _Watch:
-    """The episode's ground truth (for the bound) and the wall time of the strategy's `step`
-    (a timing field: it varies with the machine)."""
+    """The episode's ground truth (for the bound) and the time of the strategy's `step`: wall
+    time and this thread's CPU time (timing fields: they vary with the machine; CPU time is the
+    one a loaded machine does not inflate, and the one the step targets are judged by)."""
 
     def __init__(self) -> None:
-        self.times_s: list[float] = []
+        self.wall_s: list[float] = []
+        self.cpu_s: list[float] = []
         self.truth: GroundTruth | None = None
 
     def __call__(self, ep: Episode) -> None:
@@ -131,19 +133,41 @@ class _Watch:
         inner = ep.strategy.step
 
         def step(*args: Any, **kwargs: Any) -> Any:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.thread_time()
             out = inner(*args, **kwargs)
-            self.times_s.append(time.perf_counter() - t0)
+            self.cpu_s.append(time.thread_time() - c0)
+            self.wall_s.append(time.perf_counter() - t0)
             return out
 
         ep.strategy.step = step  # type: ignore[method-assign]
 
     def stats(self) -> dict[str, float]:
-        t = self.times_s[1:]  # the first step includes one-off set-up
-        if not t:
-            return {"step_mean_ms": 0.0, "step_max_ms": 0.0}
-        return {"step_mean_ms": round(1e3 * sum(t) / len(t), 4),
-                "step_max_ms": round(1e3 * max(t), 4)}  # fmt: skip
+        wall, cpu = self.wall_s[1:], self.cpu_s[1:]  # the first step includes one-off set-up
+        if not wall:
+            return dict.fromkeys(STEP_FIELDS, 0.0)
+        return {"step_mean_ms": round(1e3 * sum(wall) / len(wall), 4),
+                "step_max_ms": round(1e3 * max(wall), 4),
+                "step_cpu_mean_ms": round(1e3 * sum(cpu) / len(cpu), 4),
+                "step_cpu_max_ms": round(1e3 * max(cpu), 4)}  # fmt: skip
+
+
+STEP_FIELDS = ("step_mean_ms", "step_max_ms", "step_cpu_mean_ms", "step_cpu_max_ms")
+WARM_S = 3.0
+_warmed: set[tuple[str, str]] = set()  # (strategy, mapper) pairs this process has run
+
+
+def _warm_up(spec: RunSpec) -> None:
+    """Once per process and (strategy, mapper): the same run for `WARM_S` of robot time,
+    untimed and discarded. Numba compiles a kernel (or loads it from its cache) at its first
+    call in a process, inside the first re-plan: seconds on a cold cache, a tenth of one on a
+    warm one — the process's cost, not a step of the run. Runs are pure functions of their
+    job, so the warm-up changes no row's result."""
+    from mazebot.runner import RunSpec, run_episode
+
+    if (spec.strategy, spec.mapper) in _warmed:
+        return
+    run_episode(RunSpec(spec.world, spec.config, spec.strategy, spec.mapper, spec.seed, WARM_S))
+    _warmed.add((spec.strategy, spec.mapper))
 
 
 def run_job(job: Job, keep: str = "none", keep_dir: str | None = None) -> dict[str, Any]:
@@ -156,6 +180,7 @@ def run_job(job: Job, keep: str = "none", keep_dir: str | None = None) -> dict[s
         config = config_from_dict(job.config, "job config")  # time limit included
         world = job.world.resolve(job.seed, config.robot.radius_m)
         spec = RunSpec(world, config, job.strategy, job.mapper, job.seed)
+        _warm_up(spec)
         out = Path(keep_dir) / job.slug if keep_dir is not None and keep != "none" else None
         sinks: list[Any] = []
         if out is not None and keep in ("telemetry", "all"):
