@@ -136,6 +136,43 @@ def test_driving_along_a_wall_beyond_the_rule_keeps_the_top_speed():
     assert out.state == "limited" and out.twist.linear_x >= -CFG.contest.near_speed_mps
 
 
+def _flat_wall_scan(t_s: float, face_m: float) -> LaserScan:
+    """A scan facing a flat wall `face_m` ahead of the robot's centre (the laser 0.087 m
+    behind it)."""
+    c = CFG.laser
+    angles = c.angle_min_rad + c.angle_increment_rad * np.arange(c.beams)
+    return make_scan(t_s, ranges=(face_m - c.mount_x_m) / np.cos(angles))
+
+
+@pytest.mark.parametrize("seen_moments_ago", [False, True])
+def test_a_map_wall_no_return_confirms_is_kept_further_off(seen_moments_ago: bool) -> None:
+    # a wall parallel to the heading, the edge 0.31 m from its cells' near surfaces: beyond
+    # near_distance + near_margin (0.29 m), inside it + unconfirmed_margin (0.33 m)
+    face_m = 0.178 + 0.31 + 0.035  # the face of cells whose centre is 0.035 m beyond it
+    grid = with_box(free_grid(), -2.0, 2.0, face_m, face_m + 0.15)
+    g = Governor(governor_sections(CFG))
+    t = 0.0
+    if seen_moments_ago:  # it faced the wall a moment ago: the returns are remembered
+        g.step(obs(t, pose=Pose2D(0.0, 0.0, math.pi / 2), scan=_flat_wall_scan(t, face_m)),
+               grid, Twist(0.0, 0.5), t)  # fmt: skip
+        t = 0.1
+    out = g.step(obs(t), grid, FAST, t)
+    d_map = out.telemetry["clearance_map_m"]
+    assert NEED_M < d_map <= NEED_M + CFG.safety.unconfirmed_margin_m
+    if seen_moments_ago:  # where a return of seconds ago says, with seconds of drift
+        assert out.state == "ok" and out.twist == FAST
+        assert out.telemetry["map_unconfirmed"] is False
+    else:  # only the map says so, with the mapper's pose error of when it drew it
+        assert out.state == "limited" and out.twist.linear_x <= CFG.contest.near_speed_mps
+        assert out.telemetry["map_unconfirmed"] is True
+        assert "only the map remembers" in out.reason
+        cfg = CFG.model_copy(
+            update={"safety": CFG.safety.model_copy(update={"unconfirmed_margin_m": 0.0})}
+        )
+        out = Governor(governor_sections(cfg)).step(obs(t), grid, FAST, t)
+        assert out.state == "ok"  # the extra margin is what held it
+
+
 def test_nan_beams_count_as_close():
     g = Governor(governor_sections(CFG))
     r = np.full(CFG.laser.beams, 3.0)

@@ -27,8 +27,11 @@ the twist to send and why. Guarantees, in priority order:
    is what the 60° sensor never had in view: the flanks after a turn, the start before a look
    around — (c) the scan returns of the last ``memory_s`` seconds kept in the odometry frame
    (walls beside the robot with only seconds of drift) and (d) the contacts, where a bumper
-   closed. Reversing is always at the near speed: nothing behind is ever in view
-   (``limited``).
+   closed. A map wall that neither the scan nor a remembered return confirms (none lies as near
+   as it, give or take ``unconfirmed_margin_m``) is kept ``unconfirmed_margin_m`` further off
+   again: it was drawn when last seen, with the mapper's pose error of that time, and a wall
+   beside the robot is often one it last saw minutes ago. Reversing is always at the near
+   speed: nothing behind is ever in view (``limited``).
 7. ``blocked`` — motion whose stopping distance (``horizon_ticks`` at the commanded speed plus
    braking to a stop) along the commanded arc would bring the edge within
    ``contact_margin_m`` of a remembered obstacle (the current scan, the contacts and scan
@@ -263,8 +266,13 @@ class Governor:
         d_scan, d_mem = d.scan_m - r, min(d.memory_m, d.contacts_m) - r
         d_map, d_unk = d.map_occupied_m - r, d.map_unknown_m - r
         clearance = min(d_scan, d_map, d_mem, d_unk)
+        # a map wall no current or recent return lies as near as is only as well placed as the
+        # mapper's pose was when it was drawn, perhaps minutes of drift ago: more margin
+        extra = sc.unconfirmed_margin_m
+        unconfirmed = min(d_scan, d_mem) > d_map + extra
+        need_map = need + extra if unconfirmed else need
         # the Kinect sees nothing behind: reversing is always at the near speed
-        near = clearance <= need or v_want < 0
+        near = clearance <= need or d_map <= need_map or v_want < 0
         k = 1.0 - sc.speed_margin_frac
         cap = (con.near_speed_mps if near else con.max_speed_mps) * k
         tele.update(
@@ -274,6 +282,7 @@ class Governor:
             clearance_memory_m=_j(d_mem),
             clearance_m=_j(clearance),
             slow_below_m=need,
+            map_unconfirmed=bool(unconfirmed),
             near=bool(near),
         )
 
@@ -284,6 +293,11 @@ class Governor:
             state = "limited"
             if clearance <= need:
                 reason = f"near an obstacle (clearance {clearance:.2f} m ≤ {need:.2f} m)"
+            elif d_map <= need_map:
+                reason = (
+                    f"near a wall only the map remembers (clearance {d_map:.2f} m ≤ "
+                    f"{need_map:.2f} m)"
+                )
             elif near:
                 reason = "reversing: the sensor sees nothing behind"
             else:

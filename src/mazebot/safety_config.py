@@ -23,6 +23,12 @@ class SafetyConfig(BaseModel):
         ge=0,
         description="extra clearance for map/odometry error before the near-obstacle limit, m",
     )
+    unconfirmed_margin_m: float = Field(
+        0.04,
+        ge=0,
+        description="more clearance again to a map wall that neither the scan nor a return of "
+        "the last memory_s confirms (seen long ago: it carries the mapper's drift since), m",
+    )
     horizon_ticks: int = Field(
         2, ge=1, description="ticks of travel at max speed looked ahead along the motion"
     )
