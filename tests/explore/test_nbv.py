@@ -185,3 +185,26 @@ def test_unseen_unknown_cells_are_not_passable_even_in_the_blind_ring() -> None:
     unseen = np.array([[0.325 + 0.05 * i, 0.025 * j] for i in range(3) for j in range(-9, 10)])
     plan = plan_views(grid, Pose2D(), P, unseen=unseen)
     assert not np.isfinite(plan.travel_s[rc])
+
+
+def test_routes_keep_the_arc_guards_distance_from_unseen_cells() -> None:
+    # known free all round; one unseen cell at (0.425, 0.025): a route cell 0.21 m from it is
+    # passable by the lethal distance (0.20 m) but not by the guard's (radius + half a
+    # diagonal + 1 cm = 0.2234 m) — planning by the guard's number means the guard never
+    # refuses a route the planner chose (dense 15 turned in place for 350 s between the two)
+    grid = OccupancyGrid(0.05, -1.5, -1.5, np.zeros((60, 60), np.int8))
+    unseen = np.array([[0.425, 0.025]])
+    keep = 0.178 + 0.05 * math.sqrt(0.5) + 0.01
+    lethal_only = plan_views(grid, Pose2D(), P, unseen=unseen)
+    guarded = plan_views(grid, Pose2D(), P, unseen=unseen, unseen_m=keep)
+    rc = lethal_only._rc(0.215, 0.025)  # the cell centred 0.21 m from the unseen one
+    assert rc is not None
+    assert np.isfinite(lethal_only.travel_s[rc]) and not np.isfinite(guarded.travel_s[rc])
+    far = guarded._rc(0.175, 0.025)  # 0.25 m off: passable both ways
+    assert far is not None and np.isfinite(guarded.travel_s[far])
+    # where the robot already stands nearer than the guard's distance, cells at least as far
+    # as its own stay passable: the way out is a route
+    here = Pose2D(0.21, 0.03)  # its cell (0.225, 0.025) is 0.20 m from the unseen one
+    out = plan_views(grid, here, P, unseen=unseen, unseen_m=keep)
+    away = out._rc(0.075, 0.025)  # 0.35 m off
+    assert away is not None and np.isfinite(out.travel_s[away])

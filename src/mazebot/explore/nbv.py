@@ -185,20 +185,21 @@ class NbvExplorer:
         bumps = self.contacts.points() + self.refusals.points(grid, t_s)
         reach = c.blind_m + self.lethal_m  # the cells that bear on the blind ring's passability
         unseen = self.guard.unseen_near(grid, obs.pose, obs.odom.pose, reach)
-        plan = plan_views(grid, obs.pose, self.params, bumps, pen, self.looks.dud, unseen)
+        keep = self.guard.unseen_keep_m(grid.resolution_m)
+        plan = plan_views(grid, obs.pose, self.params, bumps, pen, self.looks.dud, unseen, keep)
         self.plan = plan
         views = [v for v in plan.views if v.gain >= c.min_gain_cells]
         if not views and bumps:
             # nothing left but perhaps behind a contact: forget the contacts and look again
             self.contacts.forget(t_s)
             self.refusals.reset()
-            plan = plan_views(grid, obs.pose, self.params, (), pen, self.looks.dud, unseen)
+            plan = plan_views(grid, obs.pose, self.params, (), pen, self.looks.dud, unseen, keep)
             self.plan = plan
             views = [v for v in plan.views if v.gain >= c.min_gain_cells]
         if not views and self.looks.retry():
             # before "done": one more try at the cells the looks gave up on
             plan = plan_views(
-                grid, obs.pose, self.params, self.contacts.points(), pen, None, unseen
+                grid, obs.pose, self.params, self.contacts.points(), pen, None, unseen, keep
             )
             self.plan = plan
             views = [v for v in plan.views if v.gain >= c.min_gain_cells]

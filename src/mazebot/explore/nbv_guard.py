@@ -183,6 +183,15 @@ class ArcGuard:
         pts = self.unseen_near(grid, pm, po, reach_m, looked)
         return pts[np.hypot(pts[:, 0] - pm.x_m, pts[:, 1] - pm.y_m) >= self.radius_m]
 
+    def unseen_keep_m(self, resolution_m: float) -> float:
+        """The least centre-to-centre distance an arc keeps to an unseen unknown cell: the edge
+        `unseen_edge_m` off the cell's surface (its centre less half a diagonal); the planner
+        routes by the same number (`plan_views`' `unseen_m`), so a route it plans the guard
+        lets the robot drive (0: the unseen rule is off)."""
+        if self.unseen_edge_m is None:
+            return 0.0
+        return self.radius_m + resolution_m * math.sqrt(0.5) + self.unseen_edge_m
+
     def unseen_nearest_m(self, unseen: np.ndarray, pose: Pose2D, length_m: float,
                          curvature_per_m: float) -> float:  # fmt: skip
         """The least centre distance along an arc (map frame) to the centres `unseen` (from
@@ -227,7 +236,7 @@ class ArcGuard:
         unseen = np.zeros((0, 2))
         unseen_m = math.inf
         if self.unseen_edge_m is not None:
-            unseen_m = self.radius_m + grid.resolution_m * math.sqrt(0.5) + self.unseen_edge_m
+            unseen_m = self.unseen_keep_m(grid.resolution_m)
             unseen = self._unseen_outside_disc(grid, pm, po, unseen_m + v * lookahead_s, False)
         unseen_on = len(unseen) > 0
         here_unseen = self.unseen_nearest_m(unseen, pm, 0.0, 0.0) if unseen_on else math.inf

@@ -234,14 +234,17 @@ def plan_views(
     penalised: tuple[tuple[float, float, float], ...] = (),
     dud: np.ndarray | None = None,
     unseen: np.ndarray | None = None,
+    unseen_m: float | None = None,
 ) -> ViewPlan:
     """See the module docstring. `penalised`: (x, y, radius) areas whose views score a tenth
     (goals that failed recently: tried again later, from elsewhere, never dropped for good).
     `dud`: world centres (n, 2) of unknown cells that looks promised and did not reveal: rays
     pass them, the gain does not count them. `unseen`: world centres (n, 2) of unknown cells
     that no beam crossed lately (`ArcGuard.unseen_near`): no route comes nearer to them than
-    `lethal_m`, in the blind ring too (what the sensor never had in view may hold a wall's
-    face)."""
+    `unseen_m` (centre to centre; the arc guard's `unseen_keep_m`, default `lethal_m`), in the
+    blind ring too (what the sensor never had in view may hold a wall's face) — or, where the
+    robot already stands nearer, nearer than it stands (never below `lethal_m`), so the way
+    out is a route."""
     res = grid.resolution_m
     rr, rc = (int(v) for v in grid.world_to_cell(np.array(pose.x_m), np.array(pose.y_m)))
     margin = int(math.ceil(p.fast_m / res)) + 2
@@ -268,7 +271,12 @@ def plan_views(
         ok = (ur >= 0) & (ur < data.shape[0]) & (uc >= 0) & (uc < data.shape[1])
         hidden = np.zeros(data.shape, dtype=bool)
         hidden[ur[ok], uc[ok]] = True
-        passable &= ndimage.distance_transform_edt(~hidden) * res >= p.lethal_m
+        to_hidden = ndimage.distance_transform_edt(~hidden) * res
+        keep = p.lethal_m if unseen_m is None else max(unseen_m, p.lethal_m)
+        sr0, sc0 = rr - r0, rc - c0
+        if 0 <= sr0 < data.shape[0] and 0 <= sc0 < data.shape[1]:
+            keep = min(keep, max(float(to_hidden[sr0, sc0]), p.lethal_m))
+        passable &= to_hidden >= keep
     fast = (clearance >= p.fast_m) & (unk_m >= p.fast_unknown_m)
     per_m = np.where(fast, 1.0 / p.fast_mps, 1.0 / p.slow_mps)
     squeeze = np.clip((p.comfort_m - clearance) / max(p.comfort_m - p.lethal_m, 1e-6), 0.0, 1.0)
