@@ -152,16 +152,18 @@ class _Watch:
 
 
 STEP_FIELDS = ("step_mean_ms", "step_max_ms", "step_cpu_mean_ms", "step_cpu_max_ms")
-WARM_S = 3.0
+WARM_S = 20.0
 _warmed: set[tuple[str, str]] = set()  # (strategy, mapper) pairs this process has run
 
 
 def _warm_up(spec: RunSpec) -> None:
     """Once per process and (strategy, mapper): the same run for `WARM_S` of robot time,
     untimed and discarded. Numba compiles a kernel (or loads it from its cache) at its first
-    call in a process, inside the first re-plan: seconds on a cold cache, a tenth of one on a
-    warm one — the process's cost, not a step of the run. Runs are pure functions of their
-    job, so the warm-up changes no row's result."""
+    call in a process: seconds on a cold cache, a tenth of one on a warm one — the process's
+    cost, not a step of the run. 3 s was too short: kernels first met when the robot drives
+    (the obstacle memory's) compiled in the timed run (1.8 s and 0.27 s steps, the 116-run
+    sweep on a fresh checkout). A kernel first met later still (re-localisation) compiles in
+    its run. Runs are pure functions of their job, so the warm-up changes no row's result."""
     from mazebot.runner import RunSpec, run_episode
 
     if (spec.strategy, spec.mapper) in _warmed:
