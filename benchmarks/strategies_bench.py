@@ -13,7 +13,7 @@ rerunning skips finished runs) and writes `OUT/results.jsonl`, summary.md/.csv a
 Every row carries coverage (the cells the bound counts), t95 and the lower bound (`mazebot
 bound`), collisions, speed-rule violations and penetration on the true geometry, mean speed,
 the share of ticks above 0.11 m/s and turning in place, whether "done" came below 0.99, and the
-strategy's own step time (wall time around `step`, mean and worst). This script prints its
+strategy's own step time (CPU and wall time around `step`, mean and worst). This script prints its
 own table, one line per world class (median and worst over its worlds), for docs/benchmarks.md.
 """
 

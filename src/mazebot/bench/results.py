@@ -69,16 +69,9 @@ class ResultsFile:
                 os.close(dfd)
 
 
-TIMING_FIELDS = (
-    "wall_s",
-    "cpu_s",
-    "step_mean_ms",
-    "step_max_ms",
-    "step_cpu_mean_ms",
-    "step_cpu_max_ms",
-    "host",
-    "pid",
-)  # where and how fast: not part of a run's result
+STEP_FIELDS = ("step_mean_ms", "step_max_ms", "step_cpu_mean_ms", "step_cpu_max_ms")
+TIMING_FIELDS = ("wall_s", "cpu_s", *STEP_FIELDS, "host", "pid")
+# where and how fast: not part of a run's result
 
 
 def comparable_rows(path: Path) -> dict[str, dict[str, Any]]:

@@ -3,8 +3,8 @@
 `run_job` never raises for a run that fails: the row says `status: failed` with a one-line
 reason, and the sweep goes on. Rows hold no per-tick data: the final measures of `run.json`,
 the end reason, robot and wall time, the lower bound on t95 (`mazebot bound`) and t95 over it,
-motion statistics, the strategy's step time (wall and CPU; kernels warmed up first), and coverage every `SERIES_DT_S` of robot time
-(for the coverage bands). Everything in a row except `TIMING_FIELDS` is a function of the job alone:
+motion statistics, the strategy's step time (wall and CPU; kernels warmed up first), and
+coverage every `SERIES_DT_S` of robot time (for the coverage bands). Everything in a row except `TIMING_FIELDS` is a function of the job alone:
 identical jobs give identical rows on any backend. `--keep` adds the run's outputs on disk.
 """
 
@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from mazebot.bench.job import Job
+from mazebot.bench.results import STEP_FIELDS
 from mazebot.bench.results import TIMING_FIELDS as TIMING_FIELDS
 from mazebot.runner import TRAJECTORY_COLUMNS
 
@@ -151,7 +152,6 @@ class _Watch:
                 "step_cpu_max_ms": round(1e3 * max(cpu), 4)}  # fmt: skip
 
 
-STEP_FIELDS = ("step_mean_ms", "step_max_ms", "step_cpu_mean_ms", "step_cpu_max_ms")
 WARM_S = 20.0
 _warmed: set[tuple[str, str]] = set()  # (strategy, mapper) pairs this process has run
 
