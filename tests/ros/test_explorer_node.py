@@ -1,4 +1,4 @@
-"""The explorer node's transform timer at shutdown, with a stand-in for rospy (no master)."""
+"""The explorer node's timers at shutdown, with a stand-in for rospy (no master)."""
 
 from __future__ import annotations
 
@@ -25,10 +25,13 @@ class _Out:
 
 
 def _node(shut_down: bool, closed: bool) -> ExplorerNode:
+    """`shut_down`: rospy was asked to shut down. It closes the topics in its client hooks,
+    before `is_shutdown()` turns true, so the stand-in's `is_shutdown()` stays false."""
     import threading
 
     rospy = types.SimpleNamespace(
-        is_shutdown=lambda: shut_down,
+        is_shutdown=lambda: False,
+        core=types.SimpleNamespace(is_shutdown_requested=lambda: shut_down),
         exceptions=types.SimpleNamespace(ROSException=ROSException),
         Time=types.SimpleNamespace(now=lambda: 10.0),
         Duration=lambda s: s,
@@ -52,3 +55,18 @@ def test_the_transform_timer_is_quiet_once_rospy_shuts_down() -> None:
     raced = _node(shut_down=False, closed=True)
     with pytest.raises(ROSException):
         raced._publish_tf(None)
+
+
+def test_the_control_tick_is_quiet_once_rospy_shuts_down() -> None:
+    """The tick publishes the twist: the same race, the same answer."""
+
+    def closed_topic(_event: object) -> None:
+        raise ROSException("publish() to a closed topic")
+
+    stopping = _node(shut_down=True, closed=True)
+    stopping._tick_once = closed_topic  # type: ignore[method-assign]
+    stopping._tick(None)  # no raise
+    running = _node(shut_down=False, closed=True)
+    running._tick_once = closed_topic  # type: ignore[method-assign]
+    with pytest.raises(ROSException):
+        running._tick(None)

@@ -212,6 +212,13 @@ class ExplorerNode:
 
     # -- the tick --------------------------------------------------------------------------
     def _tick(self, event: Any) -> None:
+        try:
+            self._tick_once(event)
+        except self.rospy.exceptions.ROSException:  # a topic closed as rospy shuts down
+            if not self._stopping():
+                raise
+
+    def _tick_once(self, event: Any) -> None:
         with self.lock:
             odom, scan, bumpers, stamp = self.odom, self.scan, tuple(self.bumpers), self.odom_stamp
             self.scan = None
@@ -287,8 +294,15 @@ class ExplorerNode:
             self.last_map_s, self.last_map_version = t_s, version
             self.out.grid(self.brain.mapper.grid(), stamp)
 
+    def _stopping(self) -> bool:
+        """rospy closes the topics in its client hooks, before `is_shutdown()` turns true.
+
+        After "done" the node keeps spinning and keeps `map -> odom` on tf, for RViz.
+        """
+        return bool(self.rospy.core.is_shutdown_requested())
+
     def _publish_tf(self, _event: Any) -> None:
-        if self.brain is None or self.rospy.is_shutdown():
+        if self.brain is None or self._stopping():
             return
         with self.lock:
             pose, odom_frame = self.map_odom, self.frames[0]
@@ -299,7 +313,7 @@ class ExplorerNode:
         try:
             self.out.map_odom(pose, odom_frame, stamp)
         except self.rospy.exceptions.ROSException:  # the topic closed as rospy shuts down
-            if not self.rospy.is_shutdown():
+            if not self._stopping():
                 raise
 
     # -- the end: stop, save ----------------------------------------------------------------
