@@ -20,10 +20,13 @@ WALLS = np.array(
 )  # fmt: skip
 
 
-def cast(pose: Pose2D, angles: np.ndarray, max_range: float) -> np.ndarray:
-    """Exact ranges from a laser at `pose` to WALLS (inf when nothing within max_range)."""
+def cast(
+    pose: Pose2D, angles: np.ndarray, max_range: float, walls: np.ndarray = WALLS
+) -> np.ndarray:
+    """Exact ranges from a laser at `pose` to `walls` (rows x0 y0 x1 y1; inf when nothing within
+    max_range)."""
     dx, dy = np.cos(pose.yaw_rad + angles), np.sin(pose.yaw_rad + angles)
-    ax, ay, bx, by = WALLS.T
+    ax, ay, bx, by = walls.T
     ex, ey = bx - ax, by - ay
     den = dx[:, None] * ey[None, :] - dy[:, None] * ex[None, :]
     wx, wy = ax[None, :] - pose.x_m, ay[None, :] - pose.y_m
@@ -36,11 +39,12 @@ def cast(pose: Pose2D, angles: np.ndarray, max_range: float) -> np.ndarray:
 
 
 def scan_at(pose: Pose2D, stamp: float, beams: int = 181, fov: float = math.pi, noise: float = 0.0,
-            rng: np.random.Generator | None = None, max_range: float = 20.0) -> LaserScan:  # fmt: skip
+            rng: np.random.Generator | None = None, max_range: float = 20.0,
+            walls: np.ndarray = WALLS) -> LaserScan:  # fmt: skip
     a0 = -fov / 2
     inc = fov / (beams - 1)
     ang = a0 + inc * np.arange(beams)
-    r = cast(pose, ang, max_range)
+    r = cast(pose, ang, max_range, walls)
     if noise and rng is not None:
         r = r + rng.normal(0, noise, beams)
     return LaserScan(stamp, a0, a0 + inc * (beams - 1), inc, 0.1, max_range, r.astype(np.float32))

@@ -175,3 +175,21 @@ def test_the_heading_sigma_grows_with_the_time_an_update_took() -> None:
     off = cfg.model_copy(update={"heading_walk_rad_per_sqrt_s": 0.0})
     assert math.isclose(motion_sigma(off, delta, 60.0)[2], 0.001)
     assert np.allclose(motion_sigma(cfg, delta, 60.0)[:2], motion_sigma(off, delta, 60.0)[:2])
+
+
+def test_a_heading_reading_is_fused_into_every_particles_heading_prior() -> None:
+    """Product of two Gaussians on the heading: equal weights meet halfway (across the ±π
+    seam too); x and y are untouched; the climb's weight and the proposal's σ both tighten."""
+    from mazebot.slam.filter import fuse_heading
+
+    prior = np.array([[1.0, 2.0, 0.10], [0.0, 0.0, math.pi - 0.01]])
+    sigma = np.array([[0.01, 0.01, 0.004], [0.01, 0.01, 0.004]])
+    isig = np.array([[100.0, 100.0, 250.0], [100.0, 100.0, 250.0]])  # 1 / 0.004
+    fused, s2, i2 = fuse_heading(prior, sigma, isig, 0.12, 0.004)
+    assert np.allclose(fused[0], [1.0, 2.0, 0.11]) and np.allclose(prior[0, 2], 0.10)
+    fused, s2, i2 = fuse_heading(prior, sigma, isig, -math.pi + 0.01, 0.004)
+    assert abs(fused[1, 2] - math.pi) < 1e-9  # halfway across the seam, not through 0
+    assert np.allclose(i2[:, 2], 250.0 * math.sqrt(2)) and np.allclose(
+        s2[:, 2], 0.004 / math.sqrt(2)
+    )
+    assert np.array_equal(s2[:, :2], sigma[:, :2]) and np.array_equal(i2[:, :2], isig[:, :2])

@@ -141,8 +141,9 @@ def _drive_heading_error_deg(overrides: dict, seed: int) -> float:
 def test_walls_in_view_correct_a_drifting_gyro_while_driving() -> None:
     """Spiral 1 and corridors 7 drifted so: the whole heading prior on a drive kept the filter
     on the gyro's heading (5.2° off after 3 m here), the walls in view could not pull it back.
-    The heading's walk with time (fifth session) loosens the prior of a slow drive further."""
-    off = {"slam.live.heading_walk_rad_per_sqrt_s": 0.0}
+    The heading's walk with time (fifth session) loosens the prior of a slow drive further.
+    (The wall compass, on by default, is off for the two comparisons, which isolate the prior.)"""
+    off = {"slam.live.heading_walk_rad_per_sqrt_s": 0.0, "slam.live.compass_sigma_rad": 0.0}
     for seed in (0, 1):
         assert _drive_heading_error_deg({}, seed) < 3.0  # measured 2.79 / 2.30°
         assert _drive_heading_error_deg(off, seed) < 4.2  # 3.14 / 3.58°
@@ -180,6 +181,6 @@ def test_the_walls_correct_a_heading_that_walked_while_the_robot_stood() -> None
     for seed in (0, 1):
         now = _stand_then_drive_heading_error_deg({}, seed)
         old = _stand_then_drive_heading_error_deg(
-            {"slam.live.heading_walk_rad_per_sqrt_s": 0.0}, seed
+            {"slam.live.heading_walk_rad_per_sqrt_s": 0.0, "slam.live.compass_sigma_rad": 0.0}, seed
         )
         assert now < 1.0 and old > 2.5  # measured: 0.48 / 0.83° against 3.70 / 3.34°

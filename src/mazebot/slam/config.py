@@ -178,6 +178,29 @@ class FilterConfig(BaseModel):
     heading_bias_max_radps: float = Field(
         0.01, ge=0, description="live: the learnt bias is clamped to ± this, rad/s"
     )
+    compass_sigma_rad: float = Field(
+        0.0,
+        ge=0,
+        description="live: σ of the heading read from the straight walls in view against their "
+        "direction (modulo 90°) learnt from the first scans (`wall_compass`), folded into each "
+        "particle's heading prior; 0 = off, rad",
+    )
+    compass_window_rad: float = Field(
+        0.05,
+        gt=0,
+        le=0.3,
+        description="live: straight wall pieces within this of the wall direction count, rad",
+    )
+    compass_min_support_m: float = Field(
+        0.5, gt=0, description="live: a scan reads a heading only with this much wall in it, m"
+    )
+    compass_min_agree: float = Field(
+        0.5,
+        gt=0,
+        le=1,
+        description="live: the first scans' wall pieces must agree on one direction (mod 90°) "
+        "by at least this share of their length, else the compass stays off, 1",
+    )
 
     @model_validator(mode="after")
     def _bounded_maps(self) -> FilterConfig:
@@ -225,6 +248,7 @@ LIVE_DEFAULTS: dict[str, Any] = {
     "heading_weight_travel": 0.3,
     "heading_walk_rad_per_sqrt_s": 0.002,
     "heading_bias_window_s": 120.0,
+    "compass_sigma_rad": 0.006,
 }
 
 

@@ -38,6 +38,22 @@ from mazebot.slam.tilemap import TilePool, render
 INTEGRATE_CHUNK = 8  # particles per map-update batch
 
 
+def fuse_heading(
+    prior: np.ndarray, sigma: np.ndarray, isig: np.ndarray, heading_rad: float,
+    heading_sigma_rad: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """Each particle's heading prior (mean `prior[:, 2]`, weight `isig[:, 2]` in the climb,
+    σ `sigma[:, 2]` in the proposal) combined with one absolute heading reading, as the product
+    of two Gaussians (the reading's weight in the climb is 1 / its σ). New arrays."""
+    p_odo = isig[:, 2] ** 2
+    p_read = 1.0 / heading_sigma_rad**2
+    prior, sigma, isig = prior.copy(), sigma.copy(), isig.copy()
+    prior[:, 2] += p_read / (p_odo + p_read) * wrap_angle(heading_rad - prior[:, 2])
+    isig[:, 2] = np.sqrt(p_odo + p_read)
+    sigma[:, 2] = 1.0 / np.sqrt(1.0 / sigma[:, 2] ** 2 + p_read)
+    return prior, sigma, isig
+
+
 def motion_sigma(cfg: FilterConfig, delta: np.ndarray, dt_s: float = 0.0) -> np.ndarray:
     """σ (x, y, yaw) of the odometry motion model (gmapping's four terms) for one increment
     over `dt_s`; the heading's σ is also at least its random walk over that time."""
@@ -107,8 +123,13 @@ class ParticleFilter:
             or abs(d.yaw_rad) >= self.cfg.angular_update_rad
         )
 
-    def step(self, odom_pose: Pose2D, scan: LaserScan) -> bool:
-        """Fold one scan in when due; True when the filter processed it."""
+    def step(
+        self, odom_pose: Pose2D, scan: LaserScan, heading_rad: float | None = None,
+        heading_sigma_rad: float = 0.0,
+    ) -> bool:  # fmt: skip
+        """Fold one scan in when due; True when the filter processed it. `heading_rad`: an
+        absolute heading reading for this scan (σ `heading_sigma_rad`), fused into every
+        particle's heading prior before the match."""
         if not self.due(odom_pose):
             return False
         # numba's thread count is per calling thread: set it for this filter's kernels
@@ -122,13 +143,17 @@ class ParticleFilter:
         else:
             d = odom_pose.relative_to(self.last_odom)
             dt_s = 0.0 if self.last_stamp_s is None else scan.stamp_s - self.last_stamp_s
-            self._predict_and_correct(np.array([d.x_m, d.y_m, d.yaw_rad]), beams, dt_s)
+            reading = None if heading_rad is None else (heading_rad, heading_sigma_rad)
+            self._predict_and_correct(np.array([d.x_m, d.y_m, d.yaw_rad]), beams, dt_s, reading)
             self._integrate(beams, self.poses)
         self.last_odom = odom_pose
         self.last_stamp_s = scan.stamp_s
         return True
 
-    def _predict_and_correct(self, delta: np.ndarray, beams: Beams, dt_s: float) -> None:
+    def _predict_and_correct(
+        self, delta: np.ndarray, beams: Beams, dt_s: float,
+        heading: tuple[float, float] | None = None,
+    ) -> None:  # fmt: skip
         cfg, n = self.cfg, self.n
         sig = motion_sigma(cfg, delta, dt_s)
         noisy = delta[None, :] + sig[None, :] * self.rng.standard_normal((n, 3))
@@ -142,9 +167,14 @@ class ParticleFilter:
             isig = cfg.odometry_weight / sigma
             if self._travelled(delta):
                 isig[:, 2] *= cfg.heading_weight_travel
+            bound = np.maximum(cfg.max_correction_sigma * sigma, np.abs(predicted - prior) + 1e-9)
+            if heading is not None and heading[1] > 0.0:
+                fused, sigma, isig = fuse_heading(prior, sigma, isig, *heading)
+                bound[:, 2] += np.abs(fused[:, 2] - prior[:, 2])  # the odometry's stays inside
+                prior = fused
             hyp = Hypotheses(
                 prior if cfg.match_from == "odometry" else predicted, prior, sigma, normals, isig,
-                np.maximum(cfg.max_correction_sigma * sigma, np.abs(predicted - prior) + 1e-9),
+                bound,
             )  # fmt: skip
             poses, dlogw, _scores = match_all(
                 self.pool.maps(), hyp, match_scan(self.mount, beams), self.match_params,

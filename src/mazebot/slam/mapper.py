@@ -8,7 +8,9 @@ pose of the first scan. Between processed scans the pose is the best particle's 
 pose composed with the odometry since. With `heading_bias_window_s` > 0 (the live default) the
 odometry first passes `HeadingBias`, which learns the gyro's slow heading bias from the filter's
 headings and takes it out of every increment; the filter, the pose between scans and
-`relocalise` all see that corrected odometry.
+`relocalise` all see that corrected odometry. With `compass_sigma_rad` > 0 (the live default)
+each processed scan also gives the filter a heading reading from the straight walls in view
+(`WallCompass`), folded into the particles' heading prior.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from mazebot.sections import LaserConfig
 from mazebot.slam.config import FilterConfig
 from mazebot.slam.filter import ParticleFilter
 from mazebot.slam.heading_bias import HeadingBias
+from mazebot.slam.wall_compass import WallCompass
 
 
 class SlamMapper:
@@ -39,14 +42,25 @@ class SlamMapper:
             config.heading_bias_window_s, config.heading_bias_min_span_s,
             config.heading_bias_max_radps,
         )  # fmt: skip
+        self.compass = WallCompass(
+            config.compass_sigma_rad, config.compass_window_rad, config.compass_min_support_m,
+            config.compass_min_agree,
+        )  # fmt: skip
 
     def update(self, odom: Odometry, scan: LaserScan | None, truth: Pose2D | None = None) -> Pose2D:
         pose = self.bias.correct(odom.pose, odom.stamp_s)
         if scan is not None:
             if self.filter is None:
                 self.filter = ParticleFilter(self.slam_config, self.rng, self.mount, pose)
-            if self.filter.step(pose, scan):
-                self.bias.observe(odom.pose.yaw_rad, self.filter.best_pose().yaw_rad, odom.stamp_s)
+            pf = self.filter
+            heading = None
+            if pf.last_odom is not None and pf.due(pose):
+                predicted = pf.best_pose().compose(pose.relative_to(pf.last_odom))
+                heading = self.compass.heading(scan, predicted.yaw_rad)
+            if pf.step(pose, scan, heading, self.slam_config.compass_sigma_rad):
+                yaw = pf.best_pose().yaw_rad
+                self.bias.observe(odom.pose.yaw_rad, yaw, odom.stamp_s)
+                self.compass.learn(scan, yaw)
         pf = self.filter
         if pf is None or pf.last_odom is None:
             return pose
