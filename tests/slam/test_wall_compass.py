@@ -22,7 +22,9 @@ def _scan(pose: Pose2D, stamp: float = 0.0, walls: np.ndarray | None = None, see
 
 
 def _compass() -> WallCompass:
-    return WallCompass(sigma_rad=0.006, window_rad=0.05, min_support_m=0.5, min_agree=0.5)
+    return WallCompass(
+        sigma_rad=0.006, window_rad=0.07, kernel_rad=0.012, min_support_m=0.5, min_agree=0.5
+    )
 
 
 def _rotated_square(yaw_rad: float, half_m: float = 3.0) -> np.ndarray:
@@ -49,7 +51,7 @@ def test_straight_pieces_read_the_direction_of_a_wall_and_skip_a_round_pillar() 
 
 
 def test_the_reference_comes_from_the_first_scans_and_later_scans_read_the_heading() -> None:
-    room = _rotated_square(math.radians(-20.0))  # walls at -20° (mod 90°) in the map frame
+    room = _rotated_square(math.radians(-20.0), 2.0)  # walls at -20° (mod 90°) in the map frame
     c = _compass()
     for i in range(16):  # a look on the spot from the start (6 s), heading known
         yaw = i * 0.4
@@ -57,15 +59,17 @@ def test_the_reference_comes_from_the_first_scans_and_later_scans_read_the_headi
         assert (c.reference_rad is None) == (0.4 * i < 5.0)  # judged after the first 5 s
     assert c.reference_rad is not None and not c.off
     assert abs(c.reference_rad - math.radians(-20.0)) < 0.3 * DEG
-    true = Pose2D(1.0, -0.5, 2.0)
-    # predicted 1.5° off: each reading within 0.8° of the truth (one scan's noise is ≈ 0.25°),
+    true = Pose2D(0.5, -0.5, 2.0)  # walls 1.3-2.6 m off
+    # predicted 1.5° off: each reading within 0.8° of the truth (one scan's noise is ≈ 0.3°),
     # their mean within 0.2°
     readings = [c.heading(_scan(true, 30.0, room, seed=k), true.yaw_rad + 1.5 * DEG) for k in range(10)]  # fmt: skip
     assert all(r is not None and abs(r - true.yaw_rad) < 0.8 * DEG for r in readings)
     assert abs(np.mean(readings) - true.yaw_rad) < 0.2 * DEG  # type: ignore[arg-type]
     assert c.readings == 10 and abs(c.error_rad - 1.5 * DEG) < 0.8 * DEG  # type: ignore[operator]
-    # off by more than the window (3°): the walls are no longer read as the reference's
-    assert c.heading(_scan(true, 31.0, room, seed=98), true.yaw_rad + 5.0 * DEG) is None
+    # off by more than the window (4°): the walls are no longer read as the reference's; off by
+    # 3.5°, near its edge, the pieces beyond it are cut off and the mode would be biased: none
+    assert c.heading(_scan(true, 31.0, room, seed=98), true.yaw_rad + 6.0 * DEG) is None
+    assert c.heading(_scan(true, 32.0, room, seed=97), true.yaw_rad + 3.5 * DEG) is None
 
 
 def test_walls_at_other_angles_give_no_reading_and_no_agreement_leaves_it_off() -> None:

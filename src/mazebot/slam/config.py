@@ -186,10 +186,19 @@ class FilterConfig(BaseModel):
         "particle's heading prior; 0 = off, rad",
     )
     compass_window_rad: float = Field(
-        0.05,
+        0.07,
         gt=0,
         le=0.3,
-        description="live: straight wall pieces within this of the wall direction count, rad",
+        description="live: straight wall pieces within this of the wall direction at the "
+        "predicted heading are read, rad",
+    )
+    compass_kernel_rad: float = Field(
+        0.012,
+        gt=0,
+        le=0.3,
+        description="live: ... and their mode is found with a Gaussian kernel of this σ (about "
+        "one straight piece's direction noise; a second direction a few σ off barely moves "
+        "it), rad",
     )
     compass_min_support_m: float = Field(
         0.5, gt=0, description="live: a scan reads a heading only with this much wall in it, m"

@@ -43,8 +43,8 @@ class SlamMapper:
             config.heading_bias_max_radps,
         )  # fmt: skip
         self.compass = WallCompass(
-            config.compass_sigma_rad, config.compass_window_rad, config.compass_min_support_m,
-            config.compass_min_agree,
+            config.compass_sigma_rad, config.compass_window_rad, config.compass_kernel_rad,
+            config.compass_min_support_m, config.compass_min_agree,
         )  # fmt: skip
 
     def update(self, odom: Odometry, scan: LaserScan | None, truth: Pose2D | None = None) -> Pose2D:

@@ -16,12 +16,14 @@ Guarantees:
   the line (corners, cylinders and clutter are skipped);
 * the reference is judged once, on the pieces of the first `REFERENCE_S` of scans (the first
   look around; later, up to `GIVE_UP_S`, once `REFERENCE_SUPPORT_M` of pieces are in): it is set
-  only if at least `min_agree` of their length lies within `window_rad` of one direction modulo
-  90°; otherwise the compass stays off for the run (a world of walls at all angles gives no
-  reference, and nothing changes);
-* a scan measures only when at least `min_support_m` of pieces lie within `window_rad` of the
-  reference (walls at other angles, such as a box at 30°, are outside and ignored), and the
-  measurement is never further than `window_rad` from the predicted heading;
+  only if at least `min_agree` of their length lies within two `kernel_rad` of one direction
+  modulo 90°, and it is their mode (`_centre`); otherwise the compass stays off for the run (a world of
+  walls at all angles gives no reference, and nothing changes);
+* a scan reads a heading only when at least `min_support_m` of pieces lie within `window_rad`
+  of the reference at the predicted heading and as much within two `kernel_rad` of their mode
+  (walls at other angles, such as a box at 30°, are outside and ignored; one a few kernels off,
+  such as a box at 2.6°, barely moves the mode); the reading is never further than
+  `window_rad` from the predicted heading;
 * `sigma_rad` 0 switches it off. Pure: time arrives with every scan; no I/O.
 """
 
@@ -41,6 +43,7 @@ MAX_BOW_M = 0.008  # nor one whose middle third lies this far off its outer thir
 REFERENCE_S = 5.0  # the reference is learnt from the scans of this long after the first, s
 REFERENCE_SUPPORT_M = 5.0  # ... once they hold this much straight wall, m
 GIVE_UP_S = 15.0  # no such support by then: off, s
+MEAN_SHIFT_STEPS = 8
 
 
 def fold(a_rad: np.ndarray | float) -> np.ndarray | float:
@@ -75,6 +78,30 @@ def straight_pieces(scan: LaserScan) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(dirs), np.asarray(lens)
 
 
+def _centre(
+    err: np.ndarray, w: np.ndarray, window_rad: float, kernel_rad: float, min_support_m: float,
+    edge: bool = True,
+) -> float | None:  # fmt: skip
+    """The mode of the errors within `window_rad` of 0: mean shift with a Gaussian kernel of
+    σ `kernel_rad` from their weighted median (a second direction a few kernels away, such as
+    a box turned 2.6°, barely moves it); None with less than `min_support_m` of length in the
+    window or within two kernels of the mode, or (`edge`) with the mode within two kernels of
+    the window's edge."""
+    near = np.abs(err) <= window_rad
+    if not near.any() or w[near].sum() < min_support_m:
+        return None
+    e, v = err[near], w[near]
+    m = _weighted_median(e, v)
+    for _ in range(MEAN_SHIFT_STEPS):
+        k = v * np.exp(-0.5 * ((e - m) / kernel_rad) ** 2)
+        m = float(k @ e / k.sum())
+    if v[np.abs(e - m) <= 2.0 * kernel_rad].sum() < max(min_support_m, 1e-9):
+        return None
+    if edge and abs(m) > window_rad - 2.0 * kernel_rad:
+        return None  # a mode at the window's edge: the pieces beyond it were cut off
+    return m
+
+
 def _weighted_median(x: np.ndarray, w: np.ndarray) -> float:
     order = np.argsort(x)
     c = np.cumsum(w[order])
@@ -101,9 +128,10 @@ class WallCompass:
     """The wall direction learnt from the first scans, and each later scan's heading reading."""
 
     def __init__(
-        self, sigma_rad: float, window_rad: float, min_support_m: float, min_agree: float
-    ) -> None:
-        self.sigma_rad, self.window_rad = sigma_rad, window_rad
+        self, sigma_rad: float, window_rad: float, kernel_rad: float, min_support_m: float,
+        min_agree: float,
+    ) -> None:  # fmt: skip
+        self.sigma_rad, self.window_rad, self.kernel_rad = sigma_rad, window_rad, kernel_rad
         self.min_support_m, self.min_agree = min_support_m, min_agree
         self.reference_rad: float | None = None  # wall direction in the map frame, mod 90°
         self.off = sigma_rad <= 0.0  # switched off, or no reference could be set
@@ -122,16 +150,10 @@ class WallCompass:
         if not dirs.size:
             return None
         err = fold(dirs + predicted_yaw_rad - self.reference_rad)
-        near = np.abs(err) <= self.window_rad
-        if lens[near].sum() < self.min_support_m:
+        error = _centre(err, lens, self.window_rad, self.kernel_rad, self.min_support_m)
+        if error is None:
             return None
-        # re-centre the window on the pieces' median once: a window centred on the prediction
-        # would cut the far side of the pieces' spread and pull the reading toward it
-        centre = _weighted_median(err[near], lens[near])
-        near = np.abs(err - centre) <= self.window_rad
-        if lens[near].sum() < self.min_support_m:
-            return None
-        self.error_rad = float(np.average(err[near], weights=lens[near]))
+        self.error_rad = error
         self.readings += 1
         return float(wrap_angle(predicted_yaw_rad - self.error_rad))
 
@@ -153,15 +175,12 @@ class WallCompass:
             if elapsed > GIVE_UP_S:
                 self.off, self._learn = True, []
             return
-        # the direction (mod 90°) with the most wall length within the window
-        agree = np.abs(fold(a[None, :] - a[:, None])) <= self.window_rad
+        # the direction (mod 90°) with the most wall length within two kernels of it
+        agree = np.abs(fold(a[None, :] - a[:, None])) <= 2.0 * self.kernel_rad
         best = int(np.argmax(agree @ w))
-        near = agree[best]
-        if w[near].sum() / w.sum() < self.min_agree:
+        if w[agree[best]].sum() / w.sum() < self.min_agree:
             self.off, self._learn = True, []
             return
-        centre = a[best]
-        self.reference_rad = float(
-            fold(centre + np.average(fold(a[near] - centre), weights=w[near]))
-        )
+        offset = _centre(fold(a - a[best]), w, 2.0 * self.kernel_rad, self.kernel_rad, 0.0, False)
+        self.reference_rad = float(fold(a[best] + (offset or 0.0)))
         self._learn = []
