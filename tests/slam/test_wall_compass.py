@@ -30,7 +30,8 @@ def _compass() -> WallCompass:
 def _rotated_square(yaw_rad: float, half_m: float = 3.0) -> np.ndarray:
     """A square room turned by `yaw_rad` about the origin (rows x0 y0 x1 y1)."""
     c = [(half_m, half_m), (-half_m, half_m), (-half_m, -half_m), (half_m, -half_m)]
-    r = [(x * math.cos(yaw_rad) - y * math.sin(yaw_rad), x * math.sin(yaw_rad) + y * math.cos(yaw_rad)) for x, y in c]  # fmt: skip
+    cy, sy = math.cos(yaw_rad), math.sin(yaw_rad)
+    r = [(x * cy - y * sy, x * sy + y * cy) for x, y in c]
     return np.array([[*r[i], *r[(i + 1) % 4]] for i in range(4)])
 
 
@@ -62,7 +63,8 @@ def test_the_reference_comes_from_the_first_scans_and_later_scans_read_the_headi
     true = Pose2D(0.5, -0.5, 2.0)  # walls 1.3-2.6 m off
     # predicted 1.5° off: each reading within 0.8° of the truth (one scan's noise is ≈ 0.3°),
     # their mean within 0.2°
-    readings = [c.heading(_scan(true, 30.0, room, seed=k), true.yaw_rad + 1.5 * DEG) for k in range(10)]  # fmt: skip
+    off = true.yaw_rad + 1.5 * DEG
+    readings = [c.heading(_scan(true, 30.0, room, seed=k), off) for k in range(10)]
     assert all(r is not None and abs(r - true.yaw_rad) < 0.8 * DEG for r in readings)
     assert abs(np.mean(readings) - true.yaw_rad) < 0.2 * DEG  # type: ignore[arg-type]
     assert c.readings == 10 and abs(c.error_rad - 1.5 * DEG) < 0.8 * DEG  # type: ignore[operator]
@@ -81,7 +83,8 @@ def test_walls_at_other_angles_give_no_reading_and_no_agreement_leaves_it_off() 
     assert c.heading(_scan(Pose2D(0.0, 0.0, 0.2), 20.0, turned), 0.2) is None
     # first scans that never agree on one direction (a nine-sided room: walls every 40°, at
     # nine directions 10° apart modulo 90°): no reference
-    corner = [(3.0 * math.cos(k * 2 * math.pi / 9), 3.0 * math.sin(k * 2 * math.pi / 9)) for k in range(10)]  # fmt: skip
+    step = 2 * math.pi / 9
+    corner = [(3.0 * math.cos(k * step), 3.0 * math.sin(k * step)) for k in range(10)]
     fan = np.array([[*corner[k], *corner[k + 1]] for k in range(9)])
     scattered = _compass()
     for i in range(16):

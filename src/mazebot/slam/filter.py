@@ -11,8 +11,9 @@ scan stamps' interval, `heading_walk_rad_per_sqrt_s`), match the scan against th
 weighed by `heading_weight_travel` on an update due to travel rather than rotation — never
 further than `max_correction_sigma` σ from the odometry prediction; then the matched pose or a
 draw from the improved proposal), update the weights with the scan likelihood, resample (low variance) when
-N_eff < threshold × N, and fold the scan into every particle's map. Randomness comes only from
-the Generator passed in.
+N_eff < threshold × N, and fold the scan into every particle's map. An absolute heading reading
+given with a scan (the live mapper's wall compass) joins every particle's heading prior first
+(`fuse_heading`). Randomness comes only from the Generator passed in.
 
 The filter keeps every particle's ancestry, so `trajectory()` is the best particle's whole path
 (one pose per processed scan), consistent with its map (`grid()`).

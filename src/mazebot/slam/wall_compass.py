@@ -17,8 +17,8 @@ Guarantees:
 * the reference is judged once, on the pieces of the first `REFERENCE_S` of scans (the first
   look around; later, up to `GIVE_UP_S`, once `REFERENCE_SUPPORT_M` of pieces are in): it is set
   only if at least `min_agree` of their length lies within two `kernel_rad` of one direction
-  modulo 90°, and it is their mode (`_centre`); otherwise the compass stays off for the run (a world of
-  walls at all angles gives no reference, and nothing changes);
+  modulo 90°, and it is their mode (`_centre`); otherwise the compass stays off for the run (a
+  world of walls at all angles gives no reference, and nothing changes);
 * a scan reads a heading only when at least `min_support_m` of pieces lie within `window_rad`
   of the reference at the predicted heading and as much within two `kernel_rad` of their mode
   (walls at other angles, such as a box at 30°, are outside and ignored; one a few kernels off,
