@@ -4,8 +4,9 @@
 reason, and the sweep goes on. Rows hold no per-tick data: the final measures of `run.json`,
 the end reason, robot and wall time, the lower bound on t95 (`mazebot bound`) and t95 over it,
 motion statistics, the strategy's step time (wall and CPU; kernels warmed up first), and
-coverage every `SERIES_DT_S` of robot time (for the coverage bands). Everything in a row except `TIMING_FIELDS` is a function of the job alone:
-identical jobs give identical rows on any backend. `--keep` adds the run's outputs on disk.
+coverage every `SERIES_DT_S` of robot time (for the coverage bands). Everything in a row except
+`TIMING_FIELDS` is a function of the job alone: identical jobs give identical rows on any
+backend. `--keep` adds the run's outputs on disk.
 """
 
 from __future__ import annotations

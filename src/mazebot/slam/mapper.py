@@ -55,15 +55,20 @@ class SlamMapper:
             pf = self.filter
             heading = None
             if pf.last_odom is not None and pf.due(pose):
-                predicted = pf.best_pose().compose(pose.relative_to(pf.last_odom))
-                heading = self.compass.heading(scan, predicted.yaw_rad)
-            if pf.step(pose, scan, heading, self.slam_config.compass_sigma_rad):
+                heading = self.compass.heading(scan, self._between_scans(pf, pose).yaw_rad)
+            if pf.step(pose, scan, heading, self.compass.sigma_rad):
                 yaw = pf.best_pose().yaw_rad
                 self.bias.observe(odom.pose.yaw_rad, yaw, odom.stamp_s)
                 self.compass.learn(scan, yaw)
         pf = self.filter
         if pf is None or pf.last_odom is None:
             return pose
+        return self._between_scans(pf, pose)
+
+    @staticmethod
+    def _between_scans(pf: ParticleFilter, pose: Pose2D) -> Pose2D:
+        """The best particle's last corrected pose composed with the odometry since."""
+        assert pf.last_odom is not None
         return pf.best_pose().compose(pose.relative_to(pf.last_odom))
 
     def relocalise(self, pose: Pose2D, odom: Odometry) -> None:

@@ -166,11 +166,11 @@ class WallCompass:
             self._t0_s = t_s
         dirs, lens = straight_pieces(scan)
         self._learn.append((fold(dirs + yaw_rad) if dirs.size else dirs, lens))
-        a = np.concatenate([f for f, _ in self._learn])
-        w = np.concatenate([x for _, x in self._learn])
         elapsed = t_s - self._t0_s
         if elapsed < REFERENCE_S:
             return  # the first look: every direction in view before deciding
+        a = np.concatenate([f for f, _ in self._learn])
+        w = np.concatenate([x for _, x in self._learn])
         if w.sum() < REFERENCE_SUPPORT_M:
             if elapsed > GIVE_UP_S:
                 self.off, self._learn = True, []
