@@ -5,7 +5,8 @@
 Rows are paired by world and seed (the key without its config hash, which a new config field
 changes). Prints how many pairs are identical (coverage series and distance), then for each
 side over the pairs: median and mean of the mean speed, median t95 / bound (95 % not reached
-counts as 99), violations, runs with a press, runs below 0.99 coverage, runs "done". `--all`
+counts as 99), violations, runs with a press, runs below 0.99 coverage, runs "done"; then the
+ATE per world class, before → after (median, mean, worst) and the runs above 0.06 m. `--all`
 adds one line per changed pair. Reads only the rows: no run, no clock.
 """
 
@@ -45,6 +46,27 @@ def summary(rows: list[dict[str, Any]]) -> str:
             f"{sum(r['end_reason'] == 'done' for r in rows)}")  # fmt: skip
 
 
+def ate_by_class(
+    before: dict[tuple[str, int], dict[str, Any]], after: dict[tuple[str, int], dict[str, Any]],
+    keys: list[tuple[str, int]],
+) -> list[str]:  # fmt: skip
+    def stats(rows: list[dict[str, Any]]) -> tuple[float, float, float]:
+        ate = [r["ate_m"] for r in rows]
+        return statistics.median(ate), statistics.fmean(ate), max(ate)
+
+    out = []
+    for cls in sorted({after[k]["world_class"] for k in keys}):
+        ks = [k for k in keys if after[k]["world_class"] == cls]
+        (m0, a0, w0), (m1, a1, w1) = stats([before[k] for k in ks]), stats([after[k] for k in ks])
+        out.append(f"ATE {cls} ({len(ks)}): median {m0:.3f} -> {m1:.3f}, mean {a0:.3f} -> "
+                   f"{a1:.3f}, worst {w0:.3f} -> {w1:.3f}")  # fmt: skip
+    high = [sum(side[k]["ate_m"] > 0.06 for k in keys) for side in (before, after)]
+    out.append(f"ATE all: median {statistics.median(before[k]['ate_m'] for k in keys):.3f} -> "
+               f"{statistics.median(after[k]['ate_m'] for k in keys):.3f}; runs > 0.06 m "
+               f"{high[0]} -> {high[1]}")  # fmt: skip
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("before", type=Path)
@@ -62,6 +84,7 @@ def main() -> None:
     print(f"pairs {len(keys)}, identical {sum(same(before[k], after[k]) for k in keys)}")
     print("before:", summary([before[k] for k in keys]))
     print("after: ", summary([after[k] for k in keys]))
+    print("\n".join(ate_by_class(before, after, keys)))
 
 
 if __name__ == "__main__":
