@@ -130,3 +130,40 @@ def test_a_ghost_the_next_scan_sees_through_is_forgotten_a_wall_is_not() -> None
     mem.observe(Pose2D(0.0, 0.0, math.pi), None, False, (False,) * 3, 1.0)  # turned away
     d = mem.nearest_obstacle_along(STILL, STILL, free, q, 1.0).memory_m
     assert d == pytest.approx(0.8 - 0.087, abs=0.02) and mem.cleared == 0
+
+
+def test_the_kernels_get_one_array_type_whatever_array_the_scan_came_with(monkeypatch) -> None:
+    """Numba compiles a second machine-code version for a writable (or float32, or strided)
+    ranges array: a scan of the other kind must not reach the kernels as it came."""
+    import mazebot.obstacle_memory as om
+    import mazebot.scan_memory as sm
+    import mazebot.seen_memory as sem
+
+    got: list[np.ndarray] = []
+
+    def spy(kernel, index):  # records the ranges argument, then calls the real kernel
+        def call(*args):
+            got.append(args[index])
+            return kernel(*args)
+
+        return call
+
+    monkeypatch.setattr(om, "scan_points", spy(om.scan_points, 0))
+    monkeypatch.setattr(sm, "_clear_through", spy(sm._clear_through, 9))
+    monkeypatch.setattr(sem, "_mark", spy(sem._mark, 9))
+    cfg = MazebotConfig()
+    la = cfg.laser
+    g = ScanGeometry(la.angle_min_rad, la.angle_increment_rad, la.range_min_m, la.range_max_m,
+                     la.mount_x_m, True)  # fmt: skip
+    seen = SeenMemory(30.0, 8.0, 0.05, 3.0, 4)
+    mem = ObstacleMemory(R, g, 30.0, 4, seen=seen, clear_margin_m=0.1)
+    writable = np.full(la.beams, 1.5)
+    frozen = writable.copy()
+    frozen.flags.writeable = False
+    strided = np.full(2 * la.beams, 1.5)[::2]
+    for k, ranges in enumerate((writable, frozen, writable.astype(np.float32), strided)):
+        mem.observe(Pose2D(), scan_from_config(la, 0.1 * k, ranges), True, (False,) * 3, 0.1 * k)
+    assert len(got) == 12  # three kernels, four scans
+    for r in got:
+        assert r.dtype == np.float64 and r.flags.c_contiguous and not r.flags.writeable
+    assert writable.flags.writeable  # the scan's own array is left as it was

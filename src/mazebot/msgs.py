@@ -62,6 +62,14 @@ class Twist:
 STOP = Twist(0.0, 0.0)
 
 
+def readonly_f64(values: np.ndarray) -> np.ndarray:
+    """`values` as a C-contiguous float64 array that is read-only (a view; copied only when
+    the dtype or layout differ): the one array type the kernels that take ranges compile for."""
+    view = np.ascontiguousarray(values, dtype=np.float64).view()
+    view.flags.writeable = False
+    return view
+
+
 @dataclass(frozen=True, slots=True, eq=False)
 class LaserScan:
     """sensor_msgs/LaserScan: beam i points at angle_min + i·angle_increment in the laser frame.
@@ -81,6 +89,15 @@ class LaserScan:
     @property
     def angles_rad(self) -> np.ndarray:
         return self.angle_min + self.angle_increment * np.arange(len(self.ranges))
+
+    @property
+    def kernel_ranges(self) -> np.ndarray:
+        """The ranges as the compiled kernels take them: C-contiguous float64 and read-only,
+        whatever array the scan came with. Numba compiles one machine-code version per
+        argument type, and a writable and a read-only array are two types: a scan of the other
+        kind would compile a second version in the middle of a run (hundreds of ms, on a
+        cold cache)."""
+        return readonly_f64(self.ranges)
 
 
 @dataclass(frozen=True, slots=True)

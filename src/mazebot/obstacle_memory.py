@@ -163,7 +163,7 @@ class ObstacleMemory:
         `map_pose`, default the odometry pose; `ContactLayer`)."""
         p = odom_pose if scan_pose is None else scan_pose
         if scan is not None and len(scan.ranges):
-            ranges = np.asarray(scan.ranges, dtype=np.float64)
+            ranges = scan.kernel_ranges
             self._now = scan_points(ranges, self.geometry, p.x_m, p.y_m, p.yaw_rad)
             self._now_t = np.zeros(len(self._now))
             laser = p.ahead(self.geometry.mount_x_m)

@@ -24,6 +24,7 @@ import numba
 import numpy as np
 
 from mazebot.angles import wrap_angle
+from mazebot.msgs import readonly_f64
 
 CHUNK = 16  # slots per chunk
 X0, X1, Y0, Y1, T_MAX = range(5)  # the columns of `boxes`
@@ -170,7 +171,7 @@ class ScanMemory:
         angle_increment, range_min, range_max. Returns how many were forgotten."""
         if len(ranges) == 0:
             return 0
-        r = np.ascontiguousarray(ranges, dtype=np.float64)
+        r = readonly_f64(ranges)
         return int(
             _clear_through(
                 self.pts, self.t, self.boxes, t_s - self.horizon_s, *laser, *beams[:2], r,

@@ -97,7 +97,7 @@ class SeenMemory:
 
     def mark(self, t_s: float, laser: Pose2D, scan: LaserScan) -> None:
         """Mark the cells the scan's beams crossed (`laser`: its pose in the odometry frame)."""
-        ranges = np.asarray(scan.ranges, dtype=np.float64)
+        ranges = scan.kernel_ranges
         _mark(
             self.seen_t, self.origin_m, self.resolution_m, float(t_s), laser.x_m, laser.y_m,
             laser.yaw_rad, scan.angle_min, scan.angle_increment, ranges, scan.range_min,

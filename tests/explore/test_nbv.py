@@ -208,3 +208,24 @@ def test_routes_keep_the_arc_guards_distance_from_unseen_cells() -> None:
     out = plan_views(grid, here, P, unseen=unseen, unseen_m=keep)
     away = out._rc(0.075, 0.025)  # 0.35 m off
     assert away is not None and np.isfinite(out.travel_s[away])
+
+
+def test_the_view_kernel_gets_c_ordered_cells_with_many_candidates_or_one(monkeypatch) -> None:
+    """argwhere's cells are F-ordered, one cell's are C- and F-ordered: passed on as they come,
+    numba would compile the kernel a second time in the middle of a run."""
+    import mazebot.explore.nbv_plan as nbv_plan
+
+    got: list[np.ndarray] = []
+    kernel = nbv_plan.view_gains
+
+    def spy(state, cells, *rest):
+        got.append(cells)
+        return kernel(state, cells, *rest)
+
+    monkeypatch.setattr(nbv_plan, "view_gains", spy)
+    plan_views(room(20), Pose2D(0.0, 0.0, 0.0), P)
+    one = np.full((100, 100), -1, np.int8)
+    one[50, 50] = 0  # the robot's own cell is the one candidate
+    plan_views(OccupancyGrid(0.05, -2.5, -2.5, one), Pose2D(0.025, 0.025, 0.0), P)
+    assert len(got) == 2 and len(got[0]) > 1 and len(got[1]) == 1
+    assert all(c.flags.c_contiguous and c.dtype == np.int64 for c in got)

@@ -190,3 +190,23 @@ def test_refused_only_by_never_seen_cells_beside_the_view_it_turns_to_look() -> 
     g = _unseen_guard()
     out = g.steer(_obs(), grid, np.zeros((0, 2)), Twist(0.2, 0.0), 0.5, 1.2, 0.3)
     assert out == Twist(0.0, 1.2) and g.look_rad is None
+
+
+def test_the_scan_reaches_the_kernel_read_only_whatever_array_it_came_with(monkeypatch) -> None:
+    """A writable ranges array would make numba compile the kernel again mid-run."""
+    import mazebot.explore.nbv_guard as nbv_guard
+    from mazebot.sim.laser import scan_from_config
+
+    got: list[np.ndarray] = []
+    kernel = nbv_guard.scan_points
+    monkeypatch.setattr(
+        nbv_guard, "scan_points", lambda r, *rest: got.append(r) or kernel(r, *rest)
+    )
+    la = LaserConfig()
+    g = ArcGuard(la, 20.0, 4, R + 0.025, R, R + 0.005)
+    for k, ranges in enumerate((np.full(la.beams, 1.5), np.full(la.beams, 1.5, np.float32))):
+        scan = scan_from_config(la, 0.1 * k, ranges)
+        obs = Observation(0.1 * k, Odometry(0.1 * k, Pose2D()), scan, True, (False,) * 3, Pose2D())
+        g.observe(obs, 0.1 * k)
+    assert len(got) == 2
+    assert all(r.dtype == np.float64 and not r.flags.writeable for r in got)

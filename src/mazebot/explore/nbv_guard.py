@@ -92,8 +92,7 @@ class ArcGuard:
             return
         if obs.scan_is_new and self.unseen_edge_m is not None:
             self._note_view(p, t_s)
-        pts = scan_points(np.asarray(scan.ranges, dtype=np.float64), self.geometry,
-                          p.x_m, p.y_m, p.yaw_rad)  # fmt: skip
+        pts = scan_points(scan.kernel_ranges, self.geometry, p.x_m, p.y_m, p.yaw_rad)
         self.now = pts[np.isfinite(pts[:, 0])]
 
     def _note_view(self, p: Pose2D, t_s: float) -> None:

@@ -318,7 +318,9 @@ def plan_views(
     views: list[View] = []
     if len(cand):
         n_steps, min_steps, step = _steps(p, res)
-        gains = view_gains(state, cand.astype(np.int64), p.rays, n_steps, min_steps, step)
+        # C order always (argwhere's is F, one candidate's is both): one compiled signature
+        cells = np.ascontiguousarray(cand, dtype=np.int64)
+        gains = view_gains(state, cells, p.rays, n_steps, min_steps, step)
         t = travel[cand[:, 0], cand[:, 1]]
         score = gains * np.exp(-p.decay_per_s * (t + p.look_s))
         cx = xs[cand[:, 1]]
