@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from mazebot.config import MazebotConfig
-from mazebot.explore.nbv_escape import escape_heading, occupied_near, surroundings
+from mazebot.explore.nbv_escape import escape_heading, escape_turn, occupied_near, surroundings
 from mazebot.mapping.grid import OccupancyGrid
-from mazebot.msgs import Observation, Odometry, Pose2D
+from mazebot.msgs import Observation, Odometry, Pose2D, wrap_angle
 from mazebot.plugins import make_strategy
 
 
@@ -84,3 +84,32 @@ def test_pinned_nbv_turns_away_then_drives_out_instead_of_backing_into_the_wedge
     assert out.twist.linear_x == 0 and abs(out.twist.angular_z) > 0  # turning to face out
     esc = s.escape
     assert esc is not None and abs(abs(esc[0]) - math.pi) < 0.3  # away from the wall: back
+
+
+def test_the_escape_turn_slides_a_side_contact_back_never_across_the_front() -> None:
+    assert escape_turn(-1.9, (False, False, True)) == pytest.approx(2 * math.pi - 1.9)
+    assert escape_turn(1.9, (True, False, False)) == pytest.approx(1.9 - 2 * math.pi)
+    # already turning away from the contact, or a contact ahead: the shorter way
+    assert escape_turn(1.9, (False, False, True)) == 1.9
+    assert escape_turn(-1.9, (True, False, False)) == -1.9
+    assert escape_turn(-1.9, (False, True, False)) == -1.9
+    assert escape_turn(-1.9, (True, True, True)) == -1.9
+
+
+def test_pinned_with_the_right_bumper_pressed_nbv_turns_left_round_to_the_escape() -> None:
+    """A block ahead and a wall on the left: the way out lies to the right-back. Turning right
+    (the short way) would sweep the front bumpers over the contact on the right; the escape
+    turns left, the long way, and keeps turning left once the bumper is released."""
+    d = np.zeros((40, 40), np.int8)
+    d[16:21, 24:27] = 100  # a block ahead of the robot
+    d[23:25, 8:32] = 100  # a long wall along its left flank, touching
+    g = OccupancyGrid(0.05, -1.0, -1.0, d)
+    s = make_strategy("nbv", MazebotConfig(), np.random.default_rng(0))
+    right = (False, False, True)
+    s.step(_obs(10.0, right), g, 10.0)  # the first press: back off
+    out = s.step(_obs(11.2, right), g, 11.2)  # backing off moved nothing: pinned
+    esc = s.escape
+    assert esc is not None and wrap_angle(esc[0]) < -0.2  # the way out turns right
+    assert out.twist.linear_x == 0 and out.twist.angular_z > 0  # ... but it turns left
+    out = s.step(_obs(11.3, (False,) * 3), g, 11.3)  # released: still the same way round
+    assert out.twist.angular_z > 0

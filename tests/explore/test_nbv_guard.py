@@ -89,6 +89,34 @@ def test_the_pursuit_chord_does_not_cut_the_corner_round_a_wall_end() -> None:
     assert least >= route_least - 0.02 - 1e-9
 
 
+class _Walls:
+    """A plan stand-in: clearance to a set of wall points."""
+
+    def __init__(self, pts: np.ndarray) -> None:
+        self.pts = pts
+
+    def obstacle_clearance_at(self, x_m: float, y_m: float) -> float:
+        return float(np.min(np.hypot(self.pts[:, 0] - x_m, self.pts[:, 1] - y_m)))
+
+
+def test_the_pursuit_chord_keeps_to_the_middle_of_a_gap_the_route_keeps_to() -> None:
+    """Gap A (0.50 m) then gap B (0.40 m) on a straight route; the robot 6 cm beside it. A
+    chord held only to the route's least clearance (gap B's) may cross gap A 4 cm off its
+    middle; held to the route beside it, it may not."""
+    xa, xb = np.arange(0.30, 0.46, 0.01), np.arange(0.70, 0.81, 0.01)
+    walls = np.vstack([np.column_stack([x, np.full(len(x), y)])
+                       for x, y in ((xa, 0.25), (xa, -0.25), (xb, 0.20), (xb, -0.20))])  # fmt: skip
+    plan = _Walls(walls)
+    pts = np.array([(0.05 * i, 0.0) for i in range(19)])
+    j = clear_chord(plan, 0.0, 0.06, pts, 0, len(pts) - 1, 0.35, 0.19)  # type: ignore[arg-type]
+    tx, ty = pts[j]
+    for s in np.linspace(0.1, 1.0, 40):
+        x, y = tx * s, 0.06 + (ty - 0.06) * s
+        beside = plan.obstacle_clearance_at(round(x / 0.05) * 0.05, 0.0)
+        assert plan.obstacle_clearance_at(x, y) >= min(beside, 0.35) - 0.02 - 1e-9
+    assert j < 6  # it aims at the route before gap A, not across it
+
+
 def test_a_gap_the_planner_chose_is_entered_down_to_its_clearance() -> None:
     """Wall ends 0.215 m either side of the way ahead (a 0.43 m gap): nearer than the guard's
     4 cm margin, so without the route it turns on the spot; told the route's clearance it

@@ -44,7 +44,7 @@ import numpy as np
 from mazebot.explore.base import StrategyOutput, route_telemetry
 from mazebot.explore.bumps import BumpView
 from mazebot.explore.config import NbvConfig
-from mazebot.explore.nbv_escape import escape_heading, surroundings
+from mazebot.explore.nbv_escape import escape_heading, escape_turn, surroundings
 from mazebot.explore.nbv_guard import ArcGuard
 from mazebot.explore.nbv_looks import LookLedger
 from mazebot.explore.nbv_motion import clear_chord, sweep_angle
@@ -120,7 +120,8 @@ class NbvExplorer:
         self.backup_until_s = -1.0
         self.last_bump: tuple[float, float, float] | None = None  # t, x, y of the last bump
         self.held_from: tuple[float, float] | None = None  # x, y of a back-off still pressed
-        self.escape: tuple[float, float, float, float] | None = None  # yaw, x, y, until
+        # yaw, x, y, until, turn sign (0: the shorter way)
+        self.escape: tuple[float, float, float, float, float] | None = None
         self.best_dist_m = math.inf  # least remaining travel to the goal so far, s
         self.progress_t_s = 0.0
         self.looks.reset()
@@ -353,20 +354,25 @@ class NbvExplorer:
         near = self.guard.returns_near(obs.odom.pose, reach)
         allp = surroundings(grid, p, obs.odom.pose, self.contacts.array(), near, reach)
         yaw = escape_heading(allp, self.contacts.radius_m, reach, wrap_angle(p.yaw_rad + math.pi))
-        self.escape = (yaw, p.x_m, p.y_m, t_s + c.escape_s)
+        err = wrap_angle(yaw - p.yaw_rad)
+        turn = escape_turn(err, obs.bumpers)  # a side contact slides back, not across the front
+        extra_s = (abs(turn) - abs(err)) / c.turn_radps
+        sign = 0.0 if turn == err else math.copysign(1.0, turn)
+        self.escape = (yaw, p.x_m, p.y_m, t_s + c.escape_s + extra_s, sign)
         self.goal, self.path, self.mode = None, [], "plan"
 
     def _escaping(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> Twist | None:
         c, p = self.cfg, obs.pose
         assert self.escape is not None
-        yaw, x0, y0, until = self.escape
+        yaw, x0, y0, until, sign = self.escape
         if t_s >= until or math.hypot(p.x_m - x0, p.y_m - y0) >= c.escape_m:
             self.escape = None
             self.next_plan_s = t_s
             return None
         err = wrap_angle(yaw - p.yaw_rad)
-        if abs(err) > 0.2:
-            return Twist(0.0, math.copysign(c.turn_radps, err))
+        left = abs(err) if sign == 0.0 else math.fmod(sign * err + 2.0 * math.pi, 2.0 * math.pi)
+        if 0.2 < left < 2.0 * math.pi - 0.2:
+            return Twist(0.0, c.turn_radps * (sign if sign != 0.0 else math.copysign(1.0, err)))
         return self.guard.steer(
             obs, grid, self.contacts.array(), Twist(c.slow_mps, 1.5 * err), 0.5, c.turn_radps, err
         )

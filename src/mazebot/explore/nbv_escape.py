@@ -8,7 +8,10 @@ maze 32: 120 s of alternating "bumper" and "exploring" at one pose). `escape_hea
 direction to face before driving out (`surroundings` gathers what is near: map cells,
 contacts, remembered returns, in one frame): the sum of unit vectors pointing away from every point
 nearer than `reach_m`, weighted by the inverse square of the edge gap, so the nearest contact
-dominates and a wedge's two sides cancel to its open mouth. Pure: points in, an angle out.
+dominates and a wedge's two sides cancel to its open mouth. `escape_turn` turns to face it
+so that a contact on a side bumper slides back along the body, never across the front: turning
+the short way would sweep the front bumpers over it, one press each (random maze 2, seed 2:
+three presses of one contact). Pure: points in, an angle out.
 """
 
 from __future__ import annotations
@@ -19,6 +22,20 @@ import numpy as np
 
 from mazebot.mapping.grid import OCCUPIED, OccupancyGrid
 from mazebot.msgs import Pose2D
+
+
+def escape_turn(err_rad: float, bumpers: tuple[bool, bool, bool]) -> float:
+    """The signed rotation (rad) that turns the robot by `err_rad` (wrapped) to face the escape
+    heading, the way that moves a pressed side bumper's contact back along the body: a contact
+    on the right turns it left (counter-clockwise), one on the left turns it right, and with
+    none or both pressed (a contact ahead) the shorter way. The long way round is
+    `err_rad` ∓ 2π."""
+    left, _, right = bumpers
+    if right and not left and err_rad < 0.0:
+        return err_rad + 2.0 * math.pi
+    if left and not right and err_rad > 0.0:
+        return err_rad - 2.0 * math.pi
+    return err_rad
 
 
 def occupied_near(grid: OccupancyGrid, pose: Pose2D, reach_m: float) -> np.ndarray:
