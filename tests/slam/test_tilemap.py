@@ -3,7 +3,7 @@ from __future__ import annotations
 import numpy as np
 
 from mazebot.slam.raycast import ScanRays, integrate
-from mazebot.slam.tilemap import TilePool, render
+from mazebot.slam.tilemap import CHANNELS, TilePool, render
 
 
 def _write(pool: TilePool, p: int, x: float) -> None:
@@ -50,7 +50,7 @@ def test_pool_grows_on_demand() -> None:
 def _dense(pool: TilePool, p: int) -> np.ndarray:
     t = pool.tables[p]
     k = pool.tile
-    out = np.zeros((t.shape[0] * k, t.shape[1] * k, 4), dtype=np.float64)
+    out = np.zeros((t.shape[0] * k, t.shape[1] * k, CHANNELS), dtype=np.float64)
     for ty, tx in zip(*np.nonzero(t >= 0), strict=True):
         out[ty * k : (ty + 1) * k, tx * k : (tx + 1) * k] = pool.cells[t[ty, tx]]
     return out
@@ -75,6 +75,11 @@ def _reference(dense: np.ndarray, pool: TilePool, pose, bx, by, hit) -> None:
                     dense[y, x, 1] += 1
                     dense[y, x, 2] += np.float32(ex - (o + (x + 0.5) * res))
                     dense[y, x, 3] += np.float32(ey - (o + (y + 0.5) * res))
+                    ux, uy = ex - (o + (x0 + 0.5) * res), ey - (o + (y0 + 0.5) * res)
+                    un = np.hypot(ux, uy)
+                    if un > 0:  # the beam's direction, from the laser's cell centre
+                        dense[y, x, 4] += np.float32(ux / un)
+                        dense[y, x, 5] += np.float32(uy / un)
             if last:
                 break
             e2 = 2 * err

@@ -119,6 +119,14 @@ class FilterConfig(BaseModel):
         "nearest mean hit points (as point-to-plane ICP: a beam may slide along a wall), not "
         "to the nearest point",
     )
+    far_face_cos: float | None = Field(
+        None,
+        ge=0,
+        le=1,
+        description="a beam does not match a cell whose hits came from beams pointing against "
+        "it (mean hit direction · beam direction below −this): a thin wall's far face, seen for "
+        "the first time, is not its near face; null = off, 1",
+    )
     match_levels: int = Field(5, ge=1, le=12, description="step halvings of the matcher")
     box_steps: bool = Field(
         False,
@@ -258,6 +266,7 @@ LIVE_DEFAULTS: dict[str, Any] = {
     "heading_walk_rad_per_sqrt_s": 0.002,
     "heading_bias_window_s": 120.0,
     "compass_sigma_rad": 0.006,
+    "far_face_cos": 0.5,
 }
 
 

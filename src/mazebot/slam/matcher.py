@@ -2,8 +2,11 @@
 
 A beam's endpoint is compared with the mean hit points of the occupied cells in the 3 × 3 cells
 around it, skipping a cell whose neighbour one step back along the beam is occupied (the beam
-would have passed through a wall: the far side of a wall never matches). With `d` the distance
-to the nearest such mean point:
+would have passed through a wall: the far side of a wall never matches) and, with
+`far_face_cos`, a cell whose hits came on average from beams pointing against this one (the mean
+of their unit directions · this beam's < −far_face_cos): a thin wall's near face, mapped from
+one corridor, does not pull a beam that ends on its far face, seen from the next corridor for
+the first time, a wall's thickness off. With `d` the distance to the nearest such mean point:
 
 * score      = Σ exp(−d² / 2σ_s²)               (what the hill climber maximises)
 * likelihood = Σ −d² / 2σ_l²,  or `null_lik` for a beam without a match  (log, per beam)
@@ -37,7 +40,7 @@ import numpy as np
 
 from mazebot.slam.beams import Beams
 from mazebot.slam.config import FilterConfig
-from mazebot.slam.tilemap import HITS, SUMX, SUMY, VISITS
+from mazebot.slam.tilemap import DIRX, DIRY, HITS, SUMX, SUMY, VISITS
 
 
 class MatchScan(NamedTuple):
@@ -61,6 +64,7 @@ class MatchParams(NamedTuple):
     yaw_starts: int  # the climber first tries ±1 … ±yaw_starts headings of yaw_start_step_rad
     yaw_start_step_rad: float
     point_to_line: bool
+    far_face_cos: float  # > 1: off (see the module docstring)
 
 
 class ClimbSteps(NamedTuple):
@@ -103,7 +107,7 @@ def match_params(cfg: FilterConfig) -> MatchParams:
     return MatchParams(
         float(cfg.occ_threshold), float(cfg.sigma_score_m**2), float(cfg.sigma_lik_m**2),
         float(cfg.null_lik), int(cfg.yaw_starts), float(cfg.yaw_start_step_rad),
-        bool(cfg.point_to_line),
+        bool(cfg.point_to_line), 2.0 if cfg.far_face_cos is None else float(cfg.far_face_cos),
     )  # fmt: skip
 
 
@@ -158,6 +162,12 @@ def evaluate(maps, row, x, y, a, scan, prm):  # pragma: no cover - numba
         py = ly + sl * fx[b] + cl * fy[b]
         gx = int(math.floor((ex - origin) * inv))
         gy = int(math.floor((ey - origin) * inv))
+        ux = ex - lx
+        uy = ey - ly
+        un = math.hypot(ux, uy)
+        if un > 0.0:
+            ux /= un
+            uy /= un
         hx = int(math.floor((px - origin) * inv))
         hy = int(math.floor((py - origin) * inv))
         best = 1e18
@@ -192,6 +202,11 @@ def evaluate(maps, row, x, y, a, scan, prm):  # pragma: no cover - numba
                     fv = cells[ft, fiy, fix, VISITS]
                     if fv > 0.0 and cells[ft, fiy, fix, HITS] > occ * fv:
                         continue
+                if (
+                    cells[t, iy, ix, DIRX] * ux + cells[t, iy, ix, DIRY] * uy
+                    < -prm.far_face_cos * h
+                ):
+                    continue  # its hits came from the other side: the far face of a wall
                 mx = origin + (cx + 0.5) * res + cells[t, iy, ix, SUMX] / h
                 my = origin + (cy + 0.5) * res + cells[t, iy, ix, SUMY] / h
                 d2 = (ex - mx) * (ex - mx) + (ey - my) * (ey - my)

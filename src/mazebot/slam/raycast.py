@@ -27,7 +27,16 @@ import numba as nb
 import numpy as np
 
 from mazebot.slam.beams import Beams
-from mazebot.slam.tilemap import HITS, SUMX, SUMY, VISITS, PoolWriter, writable_tile
+from mazebot.slam.tilemap import (
+    DIRX,
+    DIRY,
+    HITS,
+    SUMX,
+    SUMY,
+    VISITS,
+    PoolWriter,
+    writable_tile,
+)
 
 SAMPLE_TILE_FRACTION = 0.5  # spacing of the points of step 1 along a ray, tiles
 
@@ -120,6 +129,13 @@ def _walk(mode, pw, refc, p, x0, y0, ex, ey, hit, listed, nlisted):  # pragma: n
                     cells[t, iy, ix, HITS] += 1.0
                     cells[t, iy, ix, SUMX] += ex - (origin + (x + 0.5) * res)
                     cells[t, iy, ix, SUMY] += ey - (origin + (y + 0.5) * res)
+                    # the beam's direction (from the laser's cell centre): the side it hit
+                    ux = ex - (origin + (x0 + 0.5) * res)
+                    uy = ey - (origin + (y0 + 0.5) * res)
+                    un = math.hypot(ux, uy)
+                    if un > 0.0:
+                        cells[t, iy, ix, DIRX] += ux / un
+                        cells[t, iy, ix, DIRY] += uy / un
         if last:
             break
         e2 = 2 * err

@@ -2,7 +2,8 @@
 
 Every particle owns a *table* of tile ids (``tables[p, ty, tx]``, −1 = never written) into one
 pool of tiles ``cells[tile, iy, ix, k]`` (float32; k = 0 visits, 1 hits, 2/3 the summed offset of
-the hits from the cell centre in x/y, m). Resampling copies tables, not tiles: a tile is shared by
+the hits from the cell centre in x/y, m, 4/5 the summed unit direction of the beams that hit
+it, x/y: the side a wall was seen from). Resampling copies tables, not tiles: a tile is shared by
 every particle whose table holds it (``refc`` counts them) and is copied only when a particle
 writes to a shared tile. Cells are counters as in gmapping: occupancy = hits / visits, and the
 mean hit point gives the matcher sub-cell precision.
@@ -12,7 +13,7 @@ writes outside it are dropped. The pool grows (by half) from Python before each 
 writes, sized by an upper bound on the tiles the batch can touch, so kernels never run out.
 The kernels that read the maps take them as one `TileMaps` bundle (`TilePool.maps()`), those
 that write them as one `PoolWriter` bundle (`TilePool.writer()`), and index a cell's counters
-with `VISITS`, `HITS`, `SUMX`, `SUMY`.
+with `VISITS`, `HITS`, `SUMX`, `SUMY`, `DIRX`, `DIRY` (`CHANNELS` of them).
 """
 
 from __future__ import annotations
@@ -23,7 +24,8 @@ from typing import NamedTuple
 import numba as nb
 import numpy as np
 
-VISITS, HITS, SUMX, SUMY = 0, 1, 2, 3  # the counters of a cell: cells[tile, iy, ix, k]
+VISITS, HITS, SUMX, SUMY, DIRX, DIRY = 0, 1, 2, 3, 4, 5  # a cell's counters: cells[tile, iy, ix, k]
+CHANNELS = 6
 TX0, TX1, TY0, TY1 = 0, 1, 2, 3  # the columns of a tile box (first/last tile column, row)
 
 
@@ -63,7 +65,7 @@ class TilePool:
         self.tiles_per_side = side
         self.origin_m = -0.5 * side * tile_cells * resolution_m  # lower-left corner, both axes
         self.tables = np.full((n_particles, side, side), -1, dtype=np.int32)
-        self.cells = np.zeros((0, tile_cells, tile_cells, 4), dtype=np.float32)
+        self.cells = np.zeros((0, tile_cells, tile_cells, CHANNELS), dtype=np.float32)
         self.refc = np.zeros(0, dtype=np.int32)
         self.free = np.zeros(0, dtype=np.int32)
         self.top = np.zeros(1, dtype=np.int64)  # number of ids on the free stack
@@ -100,7 +102,7 @@ class TilePool:
         new_cap = max(cap + cap // 2, cap + needed - int(self.top[0]) + 64)
         # in place (realloc: a large block is remapped, not copied next to the old one, so the
         # peak memory stays one pool); the pool is the only owner, kernels hold no views
-        self.cells.resize((new_cap, self.tile, self.tile, 4), refcheck=False)
+        self.cells.resize((new_cap, self.tile, self.tile, CHANNELS), refcheck=False)
         self.refc = np.concatenate([self.refc, np.zeros(new_cap - cap, dtype=np.int32)])
         top = int(self.top[0])
         free = np.empty(new_cap, dtype=np.int32)
