@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from mazebot import heap
 from mazebot.bench.job import Job
 from mazebot.bench.results import STEP_FIELDS
 from mazebot.bench.results import TIMING_FIELDS as TIMING_FIELDS
@@ -193,6 +194,7 @@ def run_job(job: Job, keep: str = "none", keep_dir: str | None = None) -> dict[s
             meta = {"seed": job.seed, "world": world.name, "mapper": job.mapper, "key": job.key}
             sinks.append(TelemetryRecorder(out, meta=meta))
         timer = _Watch()
+        heap.settle()  # as `mazebot run` does: no full collection of the set-up in a step
         result = run_episode(spec, sinks=sinks, on_tick=timer)
         for sink in sinks:
             sink.close()

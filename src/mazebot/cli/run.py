@@ -16,6 +16,7 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+from mazebot import heap
 from mazebot.cli.common import check_out_dir
 from mazebot.config import MazebotConfig, load_config, with_overrides
 from mazebot.errors import ConfigError
@@ -146,6 +147,7 @@ def execute(
             if ep.sim.tick % 10 == 0:
                 progress.update(task, completed=ep.t_s, coverage=ep.coverage)
 
+        heap.settle()  # no full garbage collection of the set-up inside a tick
         result = run_episode(spec, sinks=sinks, realtime=realtime, speed=speed, on_tick=on_tick)
         progress.update(task, completed=result.robot_time_s, coverage=result.measures["coverage"])
     for sink in sinks:

@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from mazebot import heap
 from mazebot.brain import Brain
 from mazebot.config import MazebotConfig, with_overrides
 from mazebot.explore.homing import ReturnHome
@@ -412,5 +413,6 @@ def run_explorer(config: MazebotConfig, settings: ExploreSettings, argv: list[st
         f"mazebot explorer: strategy {settings.strategy}, mapper {settings.mapper}, "
         f"map to {settings.map_dir or '(not saved)'}"
     )
+    heap.settle()  # no full garbage collection of the set-up inside a control tick
     rospy.spin()
     node.end("shutdown")
