@@ -167,23 +167,3 @@ def test_the_kernels_get_one_array_type_whatever_array_the_scan_came_with(monkey
     for r in got:
         assert r.dtype == np.float64 and r.flags.c_contiguous and not r.flags.writeable
     assert writable.flags.writeable  # the scan's own array is left as it was
-
-
-def test_a_wall_nearer_than_the_minimum_range_is_not_forgotten_standing_beside_it() -> None:
-    cfg = MazebotConfig()
-    la = cfg.laser
-    g = ScanGeometry(la.angle_min_rad, la.angle_increment_rad, la.range_min_m, la.range_max_m,
-                     la.mount_x_m, True)  # fmt: skip
-    free, q = _map(FREE), GridQuery(3.0, R, True)
-    mem = ObstacleMemory(R, g, 30.0, 4, clear_margin_m=0.1)
-    mem.observe(
-        Pose2D(), scan_from_config(la, 0.0, np.full(la.beams, 1.0)), True, (False,) * 3, 0.0
-    )
-    near = Pose2D(0.65, 0.0, 0.0)  # the wall 0.35 m ahead: under the laser's 0.45 m minimum
-    blind = np.full(la.beams, np.nan)
-    for k in range(1, 401):  # 40 s of NaN scans there, past the 30 s horizon
-        t = 0.1 * k
-        mem.observe(near, scan_from_config(la, t, blind), True, (False,) * 3, t)
-    at = STILL._replace(x_m=0.65)
-    d = mem.nearest_obstacle_along(at, at, free, q, 40.0).memory_m
-    assert d == pytest.approx(1.0 - 0.087 - 0.65, abs=0.02)

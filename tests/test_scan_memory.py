@@ -30,19 +30,6 @@ def test_grows_instead_of_overwriting_live_points() -> None:
     assert m.nearest_m(0.0, 0.0, 5.0) == math.inf
 
 
-def test_points_nearer_than_the_minimum_range_are_kept_while_they_stay_that_near() -> None:
-    """Standing beside a box it saw from afar, the robot cannot see it again (NaN under the
-    minimum range): the horizon must not forget it, while a point farther off is forgotten."""
-    m = ScanMemory(horizon_s=30.0, capacity=64)
-    m.add(0.0, np.array([[0.3, 0.1], [2.0, 0.0]]))  # a box corner, and a wall 2 m off
-    for k in range(1, 601):  # 60 s at 10 Hz beside the corner, the laser at the origin
-        m.keep_near(0.1 * k, 0.0, 0.0, 0.45)
-    assert m.nearest_m(0.0, 0.0, 60.0) == pytest.approx(math.hypot(0.3, 0.1))
-    assert m.nearest_m(2.0, 0.0, 60.0) == pytest.approx(math.hypot(1.7, 0.1))  # the wall went
-    assert m.keep_near(60.1, 5.0, 5.0, 0.45) == 0  # nothing near there: nothing re-stamped
-    assert m.nearest_m(0.0, 0.0, 91.0) == math.inf  # once left, it ages as before
-
-
 # a 60° view of 641 beams along +x from the origin, as the Kinect's
 INC = math.radians(60.0) / 640
 BEAMS = (-math.radians(30.0), INC, 0.45, 10.0)

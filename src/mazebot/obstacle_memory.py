@@ -182,8 +182,6 @@ class ObstacleMemory:
                     self.near.add(t_s, kept[found & ~measured])
                     found &= measured
                 self.scans.add(t_s, kept[found])
-                # returns nearer the laser than its minimum range cannot be seen again
-                self.scans.keep_near(t_s, laser.x_m, laser.y_m, self.geometry.range_min_m)
             if scan_is_new and self.seen.horizon_s > 0:
                 self.seen.mark(t_s, laser, scan)
         else:

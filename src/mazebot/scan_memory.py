@@ -1,10 +1,6 @@
 """A short memory of scan returns in the odometry frame, for the safety governor.
 
-Points older than `horizon_s` are forgotten, except those nearer the laser than its minimum range
-(`keep_near`, called by the owner with each new scan): a depth camera cannot see them again
-while they stay that near (it reads NaN), so waiting out the horizon beside a box, turning in
-place, must not forget the box (random maze 2, seed 2, tenth session: a corner seen from afar
-was forgotten after 30 s beside it, and the robot drove into it). Storage is one circular buffer that grows (doubling)
+Points older than `horizon_s` are forgotten. Storage is one circular buffer that grows (doubling)
 only when it would overwrite points still inside the horizon, so a 10 Hz or a 30 Hz laser both
 fit. The buffer is cut into chunks of `CHUNK` slots, each with its bounding box and newest time
 (`boxes`: x_min, x_max, y_min, y_max, t_max), so a query near the robot skips the chunks that lie
@@ -139,30 +135,6 @@ def _clear_through(
     return cleared
 
 
-@numba.njit(cache=True)
-def _restamp(
-    pts: np.ndarray, t: np.ndarray, boxes: np.ndarray, t_min: float, x: float, y: float,
-    reach_m: float, t_s: float,
-) -> int:  # pragma: no cover - compiled  # fmt: skip
-    r2 = reach_m * reach_m
-    n = 0
-    for k in range(boxes.shape[0]):
-        if boxes[k, T_MAX] < t_min:
-            continue
-        dx = max(boxes[k, X0] - x, 0.0, x - boxes[k, X1])
-        dy = max(boxes[k, Y0] - y, 0.0, y - boxes[k, Y1])
-        if dx * dx + dy * dy > r2:
-            continue
-        for j in range(k * CHUNK, (k + 1) * CHUNK):
-            if t_min <= t[j] < t_s:
-                ex, ey = pts[j, 0] - x, pts[j, 1] - y
-                if ex * ex + ey * ey <= r2:
-                    t[j] = t_s
-                    n += 1
-                    boxes[k, T_MAX] = max(boxes[k, T_MAX], t_s)
-    return n
-
-
 class ScanMemory:
     def __init__(self, horizon_s: float, capacity: int = 8192) -> None:
         self.horizon_s = horizon_s
@@ -206,13 +178,6 @@ class ScanMemory:
                 *beams[2:], margin_m, width_m,
             )
         )  # fmt: skip
-
-    def keep_near(self, t_s: float, x_m: float, y_m: float, reach_m: float) -> int:
-        """Re-stamp to `t_s` the remembered points within `reach_m` of (x, y) (the laser, and
-        its minimum range: points the sensor cannot see again while they stay that near), so
-        the horizon does not forget them; returns how many."""
-        t_min = t_s - self.horizon_s
-        return int(_restamp(self.pts, self.t, self.boxes, t_min, x_m, y_m, reach_m, t_s))
 
     def nearest_m(self, x_m: float, y_m: float, t_s: float) -> float:
         """Distance from a point to the nearest remembered return (inf when none)."""
