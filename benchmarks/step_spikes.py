@@ -1,19 +1,22 @@
-"""Python's garbage-collection pauses in a long-lived process, with and without `heap.settle`.
+"""What makes a strategy step spike in a long-lived process: GC pauses and second compiles.
 
-    .venv/bin/python benchmarks/gc_pauses.py [--settle] [--time 240] WORLD...
+    .venv/bin/python benchmarks/step_spikes.py [--settle] [--time 240] WORLD...
 
 WORLD is `random:SEED` or `KIND:SEED` (`spiral`, `dense`, `corridors`). Runs the worlds one
 after another in this process, as a sweep worker does (`nbv` + `slam`, run seed = world seed),
 and prints every collection that took over 30 ms of wall time (which run, which generation)
 and the worst strategy step of each run in CPU time (`time.thread_time`). With `--settle`,
 `mazebot.heap.settle()` runs before each run, as `mazebot run`, the ROS node and the bench
-worker do. Run it with NUMBA_NUM_THREADS=1 on a warm numba cache (a compile is not a pause).
+worker do. Last, it lists mazebot's numba kernels compiled for more than one argument type:
+each extra type is a compile in the middle of some run (hundreds of ms on a cold cache). Run it
+with NUMBA_NUM_THREADS=1 on a warm numba cache.
 """
 
 from __future__ import annotations
 
 import argparse
 import gc
+import sys
 import time
 from typing import Any
 
@@ -67,6 +70,18 @@ def main() -> None:
     for where, gen, ms in pauses:
         print(f"  {where}: generation {gen}, {ms:.0f} ms")
     if not pauses:
+        print("  none")
+    from numba.core.registry import CPUDispatcher
+
+    twice = {
+        f"{v.py_func.__module__}.{v.py_func.__name__}": len(v.signatures)
+        for name, mod in list(sys.modules.items()) if name.startswith("mazebot")
+        for v in vars(mod).values() if isinstance(v, CPUDispatcher) and len(v.signatures) > 1
+    }  # fmt: skip
+    print("kernels compiled for more than one argument type:")
+    for name, n in sorted(twice.items()):
+        print(f"  {name}: {n} types")
+    if not twice:
         print("  none")
 
 
