@@ -370,9 +370,10 @@ class NbvExplorer:
             self.next_plan_s = t_s
             return None
         err = wrap_angle(yaw - p.yaw_rad)
-        left = abs(err) if sign == 0.0 else math.fmod(sign * err + 2.0 * math.pi, 2.0 * math.pi)
+        way = sign if sign != 0.0 else math.copysign(1.0, err)
+        left = (way * err) % (2.0 * math.pi)  # still to turn that way, [0, 2π)
         if 0.2 < left < 2.0 * math.pi - 0.2:
-            return Twist(0.0, c.turn_radps * (sign if sign != 0.0 else math.copysign(1.0, err)))
+            return Twist(0.0, c.turn_radps * way)
         return self.guard.steer(
             obs, grid, self.contacts.array(), Twist(c.slow_mps, 1.5 * err), 0.5, c.turn_radps, err
         )
