@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from mazebot.config import MazebotConfig
-from mazebot.explore.nbv_looks import LookLedger
+from mazebot.explore.nbv_looks import SECTORS, LookLedger
 from mazebot.explore.nbv_motion import sweep_angle
 from mazebot.explore.nbv_plan import PlanParams, plan_views
 from mazebot.mapping.grid import OccupancyGrid
@@ -139,8 +139,9 @@ def test_gain_cells_are_the_cells_the_gain_counts_and_dud_cells_count_nothing() 
     held = plan.view_at(best.x_m, best.y_m, P)
     assert held is not None and held.gain == best.gain
     assert held.score == pytest.approx(best.score)
-    # looks that did not reveal those cells: no view promises them any more
-    dud = plan_views(g, Pose2D(0.0, 0.0, 0.0), P, dud=cells)
+    # looks that did not reveal those cells from any side: no view promises them any more
+    every_side = np.column_stack([cells, np.full(len(cells), float((1 << SECTORS) - 1))])
+    dud = plan_views(g, Pose2D(0.0, 0.0, 0.0), P, dud=every_side)
     assert all(v.gain < best.gain for v in dud.views)
 
 
@@ -151,12 +152,12 @@ def test_cells_a_look_did_not_reveal_are_given_up_then_retried_once_before_done(
     plan = plan_views(g, Pose2D(0.0, 0.0, 0.0), P)
     cells = plan.gain_cells(Pose2D(plan.views[0].x_m, plan.views[0].y_m, 0.0), P)
     ledger = LookLedger(2, 0.1)
-    ledger.promise(cells)
+    ledger.promise(cells, (plan.views[0].x_m, plan.views[0].y_m))
     ledger.settle(g)  # the map did not change: nothing revealed
     assert len(ledger.dud) >= len(cells) and len(ledger.promised) == 0
     assert ledger.retry() and len(ledger.dud) == 0
     assert not ledger.retry()  # once per run
-    ledger.promise(cells)
+    ledger.promise(cells, (plan.views[0].x_m, plan.views[0].y_m))
     ledger.settle(g)
     assert len(ledger.dud) >= len(cells)
 
@@ -170,9 +171,42 @@ def test_a_look_that_revealed_most_of_its_promise_gives_up_nothing_at_once() -> 
     for x, y in cells[: len(cells) // 2]:  # half of them revealed
         seen[int((y - g.origin_y_m) // res), int((x - g.origin_x_m) // res)] = 0
     ledger = LookLedger(2, 0.1)
-    ledger.promise(cells)
+    ledger.promise(cells, (plan.views[0].x_m, plan.views[0].y_m))
     ledger.settle(OccupancyGrid(res, g.origin_x_m, g.origin_y_m, seen))
     assert len(ledger.dud) == 0  # one failed look each: not yet given up
+
+
+def test_cells_given_up_from_one_side_still_count_from_another() -> None:
+    """Spiral 11: a look through a gap in the map's wall from the ring outside revealed
+    nothing; the ring's cells must still draw the robot to views from inside the ring."""
+    d = np.zeros((100, 100), np.int8)  # known free
+    d[47:53, 47:53] = -1  # an unknown block of 6 x 6 cells round (0, 0)
+    g = OccupancyGrid(0.05, -2.5, -2.5, d)
+    west, east, north, near_west = (-1.0, 0.025), (1.0, 0.025), (0.025, 1.0), (-1.0, -0.55)
+    before = plan_views(g, Pose2D(*west), P)
+    cells = before.gain_cells(Pose2D(*west), P)
+    assert len(cells) > 15
+    ledger = LookLedger(2, 0.0)
+    for _ in range(2):  # two looks from the west, nothing revealed
+        ledger.promise(cells, west)
+        ledger.settle(g)
+    assert len(ledger.dud) == len(cells)
+    after = plan_views(g, Pose2D(*west), P, dud=ledger.dud)
+
+    def gain(plan, xy: tuple[float, float]) -> int:
+        return int(plan.ray_gains(Pose2D(*xy), P).sum())
+
+    given_up = {(round(x, 3), round(y, 3)) for x, y in cells}
+    others = [c for c in before.gain_cells(Pose2D(*near_west), P)
+              if (round(c[0], 3), round(c[1], 3)) not in given_up]  # fmt: skip
+    assert gain(after, west) == 0  # the same side
+    assert gain(after, near_west) == len(others) < gain(before, near_west)  # 29° off it
+    for side in (east, north):  # other sides count as before
+        assert gain(after, side) == gain(before, side) > 15
+    one = LookLedger(2, 0.0)
+    one.promise(cells, west)
+    one.settle(g)
+    assert len(one.dud) == 0  # one failed look is not yet given up
 
 
 def test_unseen_unknown_cells_are_not_passable_even_in_the_blind_ring() -> None:
@@ -218,9 +252,10 @@ def test_the_view_kernel_gets_c_ordered_cells_with_many_candidates_or_one(monkey
     got: list[np.ndarray] = []
     kernel = nbv_plan.view_gains
 
-    def spy(state, cells, *rest):
+    def spy(state, dud_bits, cells, *rest):
+        assert dud_bits.dtype == np.int64 and dud_bits.flags.c_contiguous
         got.append(cells)
-        return kernel(state, cells, *rest)
+        return kernel(state, dud_bits, cells, *rest)
 
     monkeypatch.setattr(nbv_plan, "view_gains", spy)
     plan_views(room(20), Pose2D(0.0, 0.0, 0.0), P)

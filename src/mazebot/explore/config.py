@@ -141,6 +141,13 @@ class NbvConfig(BaseModel):
     blind_m: float = Field(0.40, ge=0, description="unknown this near the robot is passable, m")
     replan_s: float = Field(1.0, gt=0, description="re-plan period, s")
     switch_gain: float = Field(1.3, ge=1, description="a new goal must score this much better")
+    tour_regions: int = Field(
+        6, ge=1, le=7, description="regions the goal's tour orders (1: always the best score)"
+    )
+    tour_sep_s: float = Field(10.0, gt=0, description="… each this much travel from the rest, s")
+    tour_regret_s: float = Field(
+        30.0, ge=0, description="… the best score goes first unless it costs this much more, s"
+    )
     lookahead_m: float = Field(0.35, gt=0, description="pure-pursuit lookahead, m")
     tight_turn_rad: float = Field(
         0.35, gt=0, description="near obstacles: heading error above which it turns on the spot"

@@ -50,6 +50,7 @@ from mazebot.explore.nbv_looks import LookLedger
 from mazebot.explore.nbv_motion import clear_chord, sweep_angle
 from mazebot.explore.nbv_plan import PlanParams, View, ViewPlan, plan_views
 from mazebot.explore.nbv_refusals import RefusalLedger
+from mazebot.explore.nbv_tour import tour_view
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Observation, Twist, wrap_angle
 from mazebot.obstacle_memory import ObstacleMemory
@@ -213,7 +214,9 @@ class NbvExplorer:
                 self._start_turn(2 * math.pi)
             return
         self.confirmed = False
-        best = views[0]
+        # the best score, unless the tour through the regions left would come back for another
+        best = tour_view(plan, c.min_gain_cells, c.tour_regions, c.tour_sep_s, c.tour_regret_s)
+        best = best or views[0]
         retry, self.retry = self.retry, None
         if retry is not None:
             # bumped on the way: keep the goal when a route round the contact reaches it, and
@@ -258,7 +261,7 @@ class NbvExplorer:
         c = self.cfg
         gains = plan.ray_gains(obs.pose, self.params)
         angle = sweep_angle(gains, obs.pose.yaw_rad, c.fov_half_rad)
-        self.looks.promise(plan.gain_cells(obs.pose, self.params))
+        self.looks.promise(plan.gain_cells(obs.pose, self.params), (obs.pose.x_m, obs.pose.y_m))
         self.penalised.append((view.x_m, view.y_m, c.penalty_radius_m, t_s + c.penalty_s))
         self.goal, self.path = None, []
         if abs(angle) > 0.05:

@@ -34,6 +34,7 @@ import numpy as np
 from scipy import ndimage
 
 from mazebot.explore.dijkstra import dijkstra
+from mazebot.explore.nbv_looks import SECTORS
 from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from mazebot.msgs import Pose2D
 
@@ -79,12 +80,18 @@ class ViewPlan:
     state: np.ndarray  # cropped S_FREE / S_OCC / S_UNK / S_UNK_NEAR
     clearance_m: np.ndarray  # cropped, to occupied cells and bumps
     unknown_m: np.ndarray  # cropped, to unknown cells
+    dud_bits: np.ndarray  # cropped int64: bit k set, rays in sector k count the cell nothing
     row0: int
     col0: int
     res_m: float
     origin_x_m: float
     origin_y_m: float
     unknown_slack_m: float = 0.0  # fast_m − fast_unknown_m: unknown may be this much nearer
+    cost: np.ndarray | None = None  # cropped travel cost per cell, s (inf: impassable)
+    cand: np.ndarray | None = None  # every candidate viewpoint's cropped cell (n, 2)
+    cand_gain: np.ndarray | None = None
+    cand_score: np.ndarray | None = None  # penalised areas' a tenth
+    cand_penalised: np.ndarray | None = None
 
     def _rc(self, x_m: float, y_m: float) -> tuple[int, int] | None:
         r = int((y_m - self.origin_y_m) // self.res_m) - self.row0
@@ -138,7 +145,7 @@ class ViewPlan:
         if rc is None:
             return np.zeros((0, 2))
         seen = np.zeros(self.state.shape, dtype=np.bool_)
-        _ray_seen(self.state, rc[0], rc[1], p.rays, *_steps(p, self.res_m), seen)
+        _ray_seen(self.state, self.dud_bits, rc[0], rc[1], p.rays, *_steps(p, self.res_m), seen)
         rr, cc = np.nonzero(seen)
         return np.column_stack([
             self.origin_x_m + (self.col0 + cc + 0.5) * self.res_m,
@@ -151,7 +158,7 @@ class ViewPlan:
         rc = self._rc(pose.x_m, pose.y_m)
         if rc is None:
             return np.zeros(p.rays)
-        return _ray_gains(self.state, rc[0], rc[1], p.rays, *_steps(p, self.res_m))
+        return _ray_gains(self.state, self.dud_bits, rc[0], rc[1], p.rays, *_steps(p, self.res_m))
 
 
 def _steps(p: PlanParams, res_m: float) -> tuple[int, int, float]:
@@ -161,15 +168,23 @@ def _steps(p: PlanParams, res_m: float) -> tuple[int, int, float]:
 
 @numba.njit(cache=True)
 def _ray_gains(
-    state: np.ndarray, r0: int, c0: int, rays: int, n_steps: int, min_steps: int, step: float
+    state: np.ndarray,
+    dud_bits: np.ndarray,
+    r0: int,
+    c0: int,
+    rays: int,
+    n_steps: int,
+    min_steps: int,
+    step: float,
 ) -> np.ndarray:  # pragma: no cover
     seen = np.zeros(state.shape, dtype=np.bool_)
-    return _ray_seen(state, r0, c0, rays, n_steps, min_steps, step, seen)
+    return _ray_seen(state, dud_bits, r0, c0, rays, n_steps, min_steps, step, seen)
 
 
 @numba.njit(cache=True)
 def _ray_seen(
     state: np.ndarray,
+    dud_bits: np.ndarray,
     r0: int,
     c0: int,
     rays: int,
@@ -178,11 +193,13 @@ def _ray_seen(
     step: float,
     seen: np.ndarray,
 ) -> np.ndarray:  # pragma: no cover
-    """Per-ray gains; marks the counted cells in `seen`."""  # fmt: skip
+    """Per-ray gains; marks the counted cells in `seen`. A cell whose `dud_bits` hold the
+    ray's sector (of SECTORS) counts nothing to that ray."""  # fmt: skip
     h, w = state.shape
     out = np.zeros(rays)
     for k in range(rays):
         a = k * 2.0 * math.pi / rays
+        sector_bit = np.int64(1) << np.int64(min(int(k * SECTORS / rays), SECTORS - 1))
         dx, dy = math.cos(a) * step, math.sin(a) * step
         pr, pc = r0, c0
         for s in range(1, n_steps):
@@ -197,7 +214,7 @@ def _ray_seen(
             if r != pr and c != pc and state[pr, c] == 1 and state[r, pc] == 1:
                 break
             pr, pc = r, c
-            if v == 2 and s >= min_steps and not seen[r, c]:
+            if v == 2 and s >= min_steps and not seen[r, c] and not dud_bits[r, c] & sector_bit:
                 seen[r, c] = True
                 out[k] += 1.0
     return out
@@ -205,11 +222,18 @@ def _ray_seen(
 
 @numba.njit(cache=True)
 def view_gains(
-    state: np.ndarray, cand: np.ndarray, rays: int, n_steps: int, min_steps: int, step: float
+    state: np.ndarray,
+    dud_bits: np.ndarray,
+    cand: np.ndarray,
+    rays: int,
+    n_steps: int,
+    min_steps: int,
+    step: float,
 ) -> np.ndarray:  # pragma: no cover
     out = np.zeros(cand.shape[0])
     for i in range(cand.shape[0]):
-        out[i] = _ray_gains(state, cand[i, 0], cand[i, 1], rays, n_steps, min_steps, step).sum()
+        gains = _ray_gains(state, dud_bits, cand[i, 0], cand[i, 1], rays, n_steps, min_steps, step)
+        out[i] = gains.sum()
     return out
 
 
@@ -238,8 +262,9 @@ def plan_views(
 ) -> ViewPlan:
     """See the module docstring. `penalised`: (x, y, radius) areas whose views score a tenth
     (goals that failed recently: tried again later, from elsewhere, never dropped for good).
-    `dud`: world centres (n, 2) of unknown cells that looks promised and did not reveal: rays
-    pass them, the gain does not count them. `unseen`: world centres (n, 2) of unknown cells
+    `dud`: (x, y, sector bits) rows (n, 3) of unknown cells that looks promised and did not
+    reveal (`LookLedger.dud`): rays pass them; rays whose direction lies in one of the cell's
+    sectors do not count it. `unseen`: world centres (n, 2) of unknown cells
     that no beam crossed lately (`ArcGuard.unseen_near`): no route comes nearer to them than
     `unseen_m` (centre to centre; the arc guard's `unseen_keep_m`, default `lethal_m`), in the
     blind ring too (what the sensor never had in view may hold a wall's face) — or, where the
@@ -293,15 +318,15 @@ def plan_views(
     # unknown cells this near a wall are not worth a trip (coverage does not count them
     # either): rays pass them, the gain does not count them
     state[(state == S_UNK) & (clearance < MARGIN_M)] = S_UNK_NEAR
+    dud_bits = np.zeros(state.shape, dtype=np.int64)
     if dud is not None and len(dud):
         dr = np.floor((dud[:, 1] - grid.origin_y_m) / res).astype(np.int64) - r0
         dc = np.floor((dud[:, 0] - grid.origin_x_m) / res).astype(np.int64) - c0
         ok = (dr >= 0) & (dr < state.shape[0]) & (dc >= 0) & (dc < state.shape[1])
-        dr, dc = dr[ok], dc[ok]
-        state[dr, dc] = np.where(state[dr, dc] == S_UNK, S_UNK_NEAR, state[dr, dc])
+        dud_bits[dr[ok], dc[ok]] = dud[ok, 2].astype(np.int64)
     if not (0 <= sr < h and 0 <= sc < w):
         inf = np.full(data.shape, np.inf)
-        return ViewPlan((), inf, np.full(data.size, -1), state, clearance, unk_m, r0, c0, res,
+        return ViewPlan((), inf, np.full(data.size, -1), state, clearance, unk_m, dud_bits, r0, c0, res,
                         grid.origin_x_m, grid.origin_y_m)  # fmt: skip
     # the robot stands where it is: its own disc is passable at the slow cost (a way out)
     own = (d_robot < 0.1) & ~occ
@@ -316,22 +341,26 @@ def plan_views(
     reach = np.isfinite(travel) & (data == FREE)
     cand = np.argwhere(reach & (lattice | frontier))
     views: list[View] = []
+    gains = score = np.zeros(len(cand))
+    pen = np.zeros(len(cand), dtype=bool)
     if len(cand):
         n_steps, min_steps, step = _steps(p, res)
         # C order always (argwhere's is F, one candidate's is both): one compiled signature
         cells = np.ascontiguousarray(cand, dtype=np.int64)
-        gains = view_gains(state, cells, p.rays, n_steps, min_steps, step)
+        gains = view_gains(state, dud_bits, cells, p.rays, n_steps, min_steps, step)
         t = travel[cand[:, 0], cand[:, 1]]
         score = gains * np.exp(-p.decay_per_s * (t + p.look_s))
         cx = xs[cand[:, 1]]
         cy = ys[cand[:, 0]]
         for px, py, pr in penalised:
-            score = np.where(np.hypot(cx - px, cy - py) < pr, 0.1 * score, score)
+            pen |= np.hypot(cx - px, cy - py) < pr
+        score = np.where(pen, 0.1 * score, score)
         order = np.argsort(-score)[:40]
         views = [
             View(float(cx[i]), float(cy[i]), int(gains[i]), float(t[i]), float(score[i]))
             for i in order
             if gains[i] > 0
         ]
-    return ViewPlan(tuple(views), travel, parent, state, clearance, unk_m, r0, c0, res,
-                    grid.origin_x_m, grid.origin_y_m, p.fast_m - p.fast_unknown_m)  # fmt: skip
+    return ViewPlan(tuple(views), travel, parent, state, clearance, unk_m, dud_bits, r0, c0, res,
+                    grid.origin_x_m, grid.origin_y_m, p.fast_m - p.fast_unknown_m, cost,
+                    np.ascontiguousarray(cand, dtype=np.int64), gains, score, pen)  # fmt: skip

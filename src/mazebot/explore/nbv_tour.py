@@ -1,0 +1,124 @@
+"""Which region of views to go to first: the best score, unless that order costs a detour back.
+
+Scoring each view by gain · exp(−decay · travel) alone is greedy: a dead end beside the robot
+loses to a larger view further on, and once the robot has gone on, going back costs the whole
+way round (spiral 11: the corridor between the two innermost rings, 1.5 m from the robot at
+58 s, was left for a larger view in the outer ring and was 135 s of travel away when nothing
+else was left; coverage 0.934 at 480 s). As FUEL's global tour does for frontier clusters,
+`tour_first`
+
+1. picks up to `k` region representatives, best score first, each at least `sep_s` of travel
+   from every one picked before (one Dijkstra per representative on the plan's costmap);
+2. solves the open travelling-salesman path from the robot through all of them exactly
+   (k ≤ 7: every order), once for each first stop;
+3. keeps the best-scored representative (greedy's choice) unless starting there makes the
+   shortest path through all of them at least `regret_s` longer than the best start.
+
+Only the regret decides: a tour followed everywhere stops at every small region on the way,
+which the sensor sweeps anyway while driving past (on 23 sweep runs that was slower, median
+t95 / bound 8.2 -> 9.3). Every representative has the gain a goal needs, so each is a place
+the exploration goes before "done". Pure.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from mazebot.explore.dijkstra import dijkstra
+from mazebot.explore.nbv_plan import View, ViewPlan
+
+
+def representatives(
+    rc: np.ndarray,
+    order: np.ndarray,
+    cost: np.ndarray,
+    k: int,
+    sep_s: float,
+) -> tuple[list[int], list[np.ndarray]]:
+    """Candidate indices (into `rc`, taken in `order`) of up to `k` representatives, and the
+    travel field from each."""
+    picked: list[int] = []
+    travel_from: list[np.ndarray] = []
+    near = np.full(len(rc), np.inf)
+    for _ in range(k):
+        free = order[near[order] >= sep_s]
+        if not len(free):
+            break
+        i = int(free[0])
+        field, _ = dijkstra(cost, int(rc[i, 0]), int(rc[i, 1]))
+        picked.append(i)
+        travel_from.append(field)
+        near = np.minimum(near, field[rc[:, 0], rc[:, 1]])
+    return picked, travel_from
+
+
+def best_path_by_first(start_s: np.ndarray, between_s: np.ndarray) -> np.ndarray:
+    """For each node, the least total travel start_s[first] + Σ between_s[a, b] of an open
+    path through all nodes that starts there."""
+    n = len(start_s)
+    best = np.full(n, np.inf)
+    for perm in itertools.permutations(range(n)):
+        first = perm[0]
+        total = start_s[first]
+        for a, b in itertools.pairwise(perm):
+            total += between_s[a, b]
+            if total >= best[first]:
+                break
+        else:
+            best[first] = total
+    return best
+
+
+def tour_first(
+    travel_s: np.ndarray,
+    cost: np.ndarray,
+    rc: np.ndarray,
+    score: np.ndarray,
+    eligible: np.ndarray,
+    k: int,
+    sep_s: float,
+    regret_s: float,
+) -> int | None:
+    """Index into `rc` of the view to go to first, or None when no candidate is eligible.
+
+    `travel_s`: the travel field from the robot; `cost`: the costmap it was computed on; `rc`:
+    candidate cells (n, 2); `score`: their scores; `eligible`: which have gain enough."""
+    order = np.flatnonzero(eligible)
+    if not len(order):
+        return None
+    order = order[np.argsort(-score[order], kind="stable")]
+    if k <= 1:
+        return int(order[0])
+    picked, fields = representatives(rc, order, cost, k, sep_s)
+    if len(picked) == 1:
+        return picked[0]
+    start = np.array([travel_s[rc[i, 0], rc[i, 1]] for i in picked])
+    between = np.array([[f[rc[j, 0], rc[j, 1]] for j in picked] for f in fields])
+    between = np.where(np.isfinite(between), between, 1e6)
+    by_first = best_path_by_first(start, between)
+    best = int(np.argmin(by_first))
+    return picked[best] if by_first[0] - by_first[best] >= regret_s else picked[0]
+
+
+def tour_view(
+    plan: ViewPlan, min_gain: int, regions: int, sep_s: float, regret_s: float
+) -> View | None:
+    """The view `tour_first` goes to first among the plan's candidates with at least
+    `min_gain`, outside penalised areas (None: there is none)."""
+    if plan.cand is None or plan.cost is None or plan.cand_gain is None:
+        return None
+    assert plan.cand_score is not None and plan.cand_penalised is not None
+    eligible = (plan.cand_gain >= min_gain) & ~plan.cand_penalised
+    i = tour_first(
+        plan.travel_s, plan.cost, plan.cand, plan.cand_score, eligible, regions, sep_s, regret_s
+    )
+    return None if i is None else _view(plan, i)
+
+
+def _view(plan: ViewPlan, i: int) -> View:
+    assert plan.cand is not None and plan.cand_gain is not None and plan.cand_score is not None
+    r, c = int(plan.cand[i, 0]), int(plan.cand[i, 1])
+    x, y = plan.cell_xy(r, c)
+    return View(x, y, int(plan.cand_gain[i]), float(plan.travel_s[r, c]), float(plan.cand_score[i]))
