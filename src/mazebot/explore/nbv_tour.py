@@ -1,11 +1,8 @@
 """Which region of views to go to first: the best score, unless that order costs a detour back.
 
 Scoring each view by gain · exp(−decay · travel) alone is greedy: a dead end beside the robot
-loses to a larger view further on, and once the robot has gone on, going back costs the whole
-way round (spiral 11: the corridor between the two innermost rings, 1.5 m from the robot at
-58 s, was left for a larger view in the outer ring and was 135 s of travel away when nothing
-else was left; coverage 0.934 at 480 s). As FUEL's global tour does for frontier clusters,
-`tour_first`
+loses to a larger view further on, and once the robot has gone on, going back costs the way
+round. As FUEL's global tour does for frontier clusters, `tour_first`
 
 1. picks up to `k` region representatives, best score first, each at least `sep_s` of travel
    from every one picked before (one Dijkstra per representative on the plan's costmap);
@@ -15,9 +12,12 @@ else was left; coverage 0.934 at 480 s). As FUEL's global tour does for frontier
    shortest path through all of them at least `regret_s` longer than the best start.
 
 Only the regret decides: a tour followed everywhere stops at every small region on the way,
-which the sensor sweeps anyway while driving past (on 23 sweep runs that was slower, median
-t95 / bound 8.2 -> 9.3). Every representative has the gain a goal needs, so each is a place
-the exploration goes before "done". Pure.
+which the sensor sweeps anyway while driving past (23 sweep runs, eleventh session: median
+t95 / bound 8.2 -> 9.3). What it cannot see is the maze beyond the map: spiral 11 leaves the
+corridor between its two innermost rings at 20 s for the way out, and comes back for it only
+at the end, 135 s of travel round the outer rings, out of time at coverage 0.93 — but at 20 s
+the regions in the map put the regret of that choice at 1.8 s. Every representative has the
+gain a goal needs, so each is a place the exploration goes before "done". Pure.
 """
 
 from __future__ import annotations
