@@ -214,9 +214,12 @@ class NbvExplorer:
                 self._start_turn(2 * math.pi)
             return
         self.confirmed = False
-        # the best score, unless the tour through the regions left would come back for another
-        best = tour_view(plan, c.min_gain_cells, c.tour_regions, c.tour_sep_s, c.tour_regret_s)
-        best = best or views[0]
+        # the best score, unless the tour through the regions left would come back for another;
+        # asked only for a new goal (a goal held is kept unless another scores switch_gain
+        # times better: the tour, 6 Dijkstras, would rarely change it and cost every second)
+        fresh = self.goal is None or self.mode != "go"
+        tour = c.tour_regions if fresh else 1
+        best = tour_view(plan, c.min_gain_cells, tour, c.tour_sep_s, c.tour_regret_s) or views[0]
         retry, self.retry = self.retry, None
         if retry is not None:
             # bumped on the way: keep the goal when a route round the contact reaches it, and
