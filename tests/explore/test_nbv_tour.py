@@ -73,3 +73,25 @@ def test_the_tour_takes_the_pocket_at_hand_before_the_larger_room_further_off() 
     assert first is not None and first.x_m > 0.4 and first.gain >= 40  # the pocket's
     assert tour_view(plan, 40, 6, 10.0, 1e3) == greedy  # a detour that small: the best score
     assert tour_view(plan, 40, 1, 10.0, 0.0) == greedy  # one region: the best score
+
+
+def test_the_strategy_asks_the_tour_only_for_a_new_goal(monkeypatch) -> None:
+    """Six Dijkstras a second cost the step budget (the sweep on 9a620fa: 2.4 ms a step
+    against 1.5, worst 63 ms); a goal held is kept unless another scores 1.3× better, so the
+    tour is asked for a new goal only."""
+    import mazebot.explore.nbv as nbv
+    from mazebot.runner import RunSpec, run_episode
+    from mazebot.world.model import Box, World
+
+    asked: list[int] = []
+    real = nbv.tour_view
+
+    def spy(plan, min_gain, regions, sep_s, regret_s):
+        asked.append(regions)
+        return real(plan, min_gain, regions, sep_s, regret_s)
+
+    monkeypatch.setattr(nbv, "tour_view", spy)
+    world = World(3.0, 3.0, (Box(1.5, 1.5, 1.2, 0.3, 0.0),), Pose2D(0.5, 0.5, 0.0), "small")
+    run_episode(RunSpec(world, strategy="nbv", mapper="truth", seed=1, time_s=60))
+    assert 6 in asked and 1 in asked  # new goals, and goals held
+    assert asked.count(6) < asked.count(1)
