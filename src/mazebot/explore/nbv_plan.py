@@ -168,31 +168,18 @@ def _steps(p: PlanParams, res_m: float) -> tuple[int, int, float]:
 
 @numba.njit(cache=True)
 def _ray_gains(
-    state: np.ndarray,
-    dud_bits: np.ndarray,
-    r0: int,
-    c0: int,
-    rays: int,
-    n_steps: int,
-    min_steps: int,
-    step: float,
-) -> np.ndarray:  # pragma: no cover
+    state: np.ndarray, dud_bits: np.ndarray, r0: int, c0: int, rays: int, n_steps: int,
+    min_steps: int, step: float,
+) -> np.ndarray:  # pragma: no cover  # fmt: skip
     seen = np.zeros(state.shape, dtype=np.bool_)
     return _ray_seen(state, dud_bits, r0, c0, rays, n_steps, min_steps, step, seen)
 
 
 @numba.njit(cache=True)
 def _ray_seen(
-    state: np.ndarray,
-    dud_bits: np.ndarray,
-    r0: int,
-    c0: int,
-    rays: int,
-    n_steps: int,
-    min_steps: int,
-    step: float,
-    seen: np.ndarray,
-) -> np.ndarray:  # pragma: no cover
+    state: np.ndarray, dud_bits: np.ndarray, r0: int, c0: int, rays: int, n_steps: int,
+    min_steps: int, step: float, seen: np.ndarray,
+) -> np.ndarray:  # pragma: no cover  # fmt: skip
     """Per-ray gains; marks the counted cells in `seen`. A cell whose `dud_bits` hold the
     ray's sector (of SECTORS) counts nothing to that ray."""  # fmt: skip
     h, w = state.shape
