@@ -1,7 +1,7 @@
 """Dijkstra on a cost grid (8-connected, compiled): the shortest-path kernel of the planners.
 
 `dijkstra(cost, row, col)` returns the path cost from a cell to every cell and the flat index of
-each cell's parent (−1: none). A step between 4-adjacent cells costs the mean of their two cell
+each cell's parent (−1: none); `dijkstra_within` stops at a cost limit. A step between 4-adjacent cells costs the mean of their two cell
 costs, a diagonal step √2 times that; infinite cells are impassable. Pure, no I/O.
 """
 
@@ -18,6 +18,15 @@ import numpy as np
 def dijkstra(
     cost: np.ndarray, sr: int, sc: int
 ) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+    return dijkstra_within(cost, sr, sc, math.inf)
+
+
+@numba.njit(cache=True)
+def dijkstra_within(
+    cost: np.ndarray, sr: int, sc: int, limit: float
+) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+    """`dijkstra` that stops once every cell within `limit` is settled: those cells' costs
+    are exact, every other cell's is above `limit` (or inf)."""
     h, w = cost.shape
     dist = np.full((h, w), np.inf)
     parent = np.full(h * w, -1, dtype=np.int64)
@@ -27,6 +36,8 @@ def dijkstra(
     dcs = (-1, 0, 1, -1, 1, -1, 0, 1)
     while heap:
         d, i = heapq.heappop(heap)
+        if d > limit:
+            break
         r, c = i // w, i % w
         if d > dist[r, c]:
             continue

@@ -5,7 +5,8 @@ loses to a larger view further on, and once the robot has gone on, going back co
 round. As FUEL's global tour does for frontier clusters, `tour_first`
 
 1. picks up to `k` region representatives, best score first, each at least `sep_s` of travel
-   from every one picked before (one Dijkstra per representative on the plan's costmap);
+   from every one picked before (one Dijkstra per representative on the plan's costmap, stopped once the ones before
+   it are settled);
 2. solves the open travelling-salesman path from the robot through all of them exactly
    (k ≤ 7: every order), once for each first stop;
 3. keeps the best-scored representative (greedy's choice) unless starting there makes the
@@ -26,7 +27,7 @@ import itertools
 
 import numpy as np
 
-from mazebot.explore.dijkstra import dijkstra
+from mazebot.explore.dijkstra import dijkstra_within
 from mazebot.explore.nbv_plan import View, ViewPlan
 
 
@@ -34,24 +35,32 @@ def representatives(
     rc: np.ndarray,
     order: np.ndarray,
     cost: np.ndarray,
+    start_s: np.ndarray,
     k: int,
     sep_s: float,
-) -> tuple[list[int], list[np.ndarray]]:
+) -> tuple[list[int], np.ndarray]:
     """Candidate indices (into `rc`, taken in `order`) of up to `k` representatives, and the
-    travel field from each."""
+    travel times between them (symmetric: a step costs the mean of its two cells either way).
+
+    Each representative's Dijkstra stops at `sep_s`, or at its travel from the robot plus the
+    farthest earlier one's (`start_s`, per candidate): no earlier one is farther than that."""
     picked: list[int] = []
-    travel_from: list[np.ndarray] = []
+    between = np.zeros((k, k))
     near = np.full(len(rc), np.inf)
     for _ in range(k):
         free = order[near[order] >= sep_s]
         if not len(free):
             break
         i = int(free[0])
-        field, _ = dijkstra(cost, int(rc[i, 0]), int(rc[i, 1]))
+        reach = max([start_s[j] for j in picked], default=0.0) + start_s[i]
+        field, _ = dijkstra_within(cost, int(rc[i, 0]), int(rc[i, 1]), max(sep_s, reach))
+        n = len(picked)
+        for m, j in enumerate(picked):
+            between[n, m] = between[m, n] = field[rc[j, 0], rc[j, 1]]
         picked.append(i)
-        travel_from.append(field)
         near = np.minimum(near, field[rc[:, 0], rc[:, 1]])
-    return picked, travel_from
+    n = len(picked)
+    return picked, between[:n, :n]
 
 
 def best_path_by_first(start_s: np.ndarray, between_s: np.ndarray) -> np.ndarray:
@@ -91,11 +100,11 @@ def tour_first(
     order = order[np.argsort(-score[order], kind="stable")]
     if k <= 1:
         return int(order[0])
-    picked, fields = representatives(rc, order, cost, k, sep_s)
+    start_s = travel_s[rc[:, 0], rc[:, 1]]
+    picked, between = representatives(rc, order, cost, start_s, k, sep_s)
     if len(picked) == 1:
         return picked[0]
-    start = np.array([travel_s[rc[i, 0], rc[i, 1]] for i in picked])
-    between = np.array([[f[rc[j, 0], rc[j, 1]] for j in picked] for f in fields])
+    start = start_s[picked]
     between = np.where(np.isfinite(between), between, 1e6)
     by_first = best_path_by_first(start, between)
     best = int(np.argmin(by_first))
