@@ -1,8 +1,9 @@
 """Dijkstra on a cost grid (8-connected, compiled): the shortest-path kernel of the planners.
 
 `dijkstra(cost, row, col)` returns the path cost from a cell to every cell and the flat index of
-each cell's parent (−1: none); `dijkstra_within` stops at a cost limit. A step between 4-adjacent cells costs the mean of their two cell
-costs, a diagonal step √2 times that; infinite cells are impassable. Pure, no I/O.
+each cell's parent (−1: none); `dijkstra_within` stops at a cost limit. A step between
+4-adjacent cells costs the mean of their two cell costs, a diagonal step √2 times that;
+infinite cells are impassable. Pure, no I/O.
 """
 
 from __future__ import annotations
