@@ -29,7 +29,7 @@ def _representatives() -> list[Any]:
     the governor's obstacle memory, re-localisation."""
     from mazebot.eval.explorable import first_view
     from mazebot.explore.dijkstra import dijkstra
-    from mazebot.explore.nbv_plan import view_gains
+    from mazebot.explore.nbv_rays import view_gains
     from mazebot.obstacle_kernels import grid_nearest_along
     from mazebot.relocalise import bound_volume
     from mazebot.sim.physics import advance

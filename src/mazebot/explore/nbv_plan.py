@@ -17,7 +17,7 @@ remembered bump points.
    stopped by occupied ones, by unknown cells touching them and between two blocking cells
    that touch only at a corner, within `view_range_m`, none nearer than the sensor's minimum
    range; unknown cells within 0.10 m of an obstacle, which coverage does not count either,
-   let rays through but add nothing), discounted by the time to get there and look: utility = gain · exp(−decay · time)
+   let rays through but add nothing; the compiled rays are `mazebot.explore.nbv_rays`), discounted by the time to get there and look: utility = gain · exp(−decay · time)
    (as receding-horizon next-best-view planners weigh it), so nearby views are taken first and
    the robot does not leave small pockets behind to come back for.
 
@@ -29,12 +29,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 from scipy import ndimage
 
 from mazebot.explore.dijkstra import dijkstra
-from mazebot.explore.nbv_looks import SECTORS
+from mazebot.explore.nbv_rays import ray_cells, ray_gains, view_gains
 from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from mazebot.msgs import Pose2D
 
@@ -144,8 +143,7 @@ class ViewPlan:
         rc = self._rc(pose.x_m, pose.y_m)
         if rc is None:
             return np.zeros((0, 2))
-        seen = np.zeros(self.state.shape, dtype=np.bool_)
-        _ray_seen(self.state, self.dud_bits, rc[0], rc[1], p.rays, *_steps(p, self.res_m), seen)
+        seen = ray_cells(self.state, self.dud_bits, rc[0], rc[1], p.rays, *_steps(p, self.res_m))
         rr, cc = np.nonzero(seen)
         return np.column_stack([
             self.origin_x_m + (self.col0 + cc + 0.5) * self.res_m,
@@ -158,70 +156,12 @@ class ViewPlan:
         rc = self._rc(pose.x_m, pose.y_m)
         if rc is None:
             return np.zeros(p.rays)
-        return _ray_gains(self.state, self.dud_bits, rc[0], rc[1], p.rays, *_steps(p, self.res_m))
+        return ray_gains(self.state, self.dud_bits, rc[0], rc[1], p.rays, *_steps(p, self.res_m))
 
 
 def _steps(p: PlanParams, res_m: float) -> tuple[int, int, float]:
     step = 0.5 * res_m
     return int(p.view_range_m / step), int(p.min_range_m / step), step / res_m
-
-
-@numba.njit(cache=True)
-def _ray_gains(
-    state: np.ndarray, dud_bits: np.ndarray, r0: int, c0: int, rays: int, n_steps: int,
-    min_steps: int, step: float,
-) -> np.ndarray:  # pragma: no cover  # fmt: skip
-    seen = np.zeros(state.shape, dtype=np.bool_)
-    return _ray_seen(state, dud_bits, r0, c0, rays, n_steps, min_steps, step, seen)
-
-
-@numba.njit(cache=True)
-def _ray_seen(
-    state: np.ndarray, dud_bits: np.ndarray, r0: int, c0: int, rays: int, n_steps: int,
-    min_steps: int, step: float, seen: np.ndarray,
-) -> np.ndarray:  # pragma: no cover  # fmt: skip
-    """Per-ray gains; marks the counted cells in `seen`. A cell whose `dud_bits` hold the
-    ray's sector (of SECTORS) counts nothing to that ray."""  # fmt: skip
-    h, w = state.shape
-    out = np.zeros(rays)
-    for k in range(rays):
-        a = k * 2.0 * math.pi / rays
-        sector_bit = np.int64(1) << np.int64(min(int(k * SECTORS / rays), SECTORS - 1))
-        dx, dy = math.cos(a) * step, math.sin(a) * step
-        pr, pc = r0, c0
-        for s in range(1, n_steps):
-            r = int(r0 + 0.5 + dy * s)
-            c = int(c0 + 0.5 + dx * s)
-            if r < 0 or r >= h or c < 0 or c >= w:
-                break
-            v = state[r, c]
-            if v == 1:
-                break
-            # a diagonal step between two blocking cells: a thin wall drawn corner to corner
-            if r != pr and c != pc and state[pr, c] == 1 and state[r, pc] == 1:
-                break
-            pr, pc = r, c
-            if v == 2 and s >= min_steps and not seen[r, c] and not dud_bits[r, c] & sector_bit:
-                seen[r, c] = True
-                out[k] += 1.0
-    return out
-
-
-@numba.njit(cache=True)
-def view_gains(
-    state: np.ndarray,
-    dud_bits: np.ndarray,
-    cand: np.ndarray,
-    rays: int,
-    n_steps: int,
-    min_steps: int,
-    step: float,
-) -> np.ndarray:  # pragma: no cover
-    out = np.zeros(cand.shape[0])
-    for i in range(cand.shape[0]):
-        gains = _ray_gains(state, dud_bits, cand[i, 0], cand[i, 1], rays, n_steps, min_steps, step)
-        out[i] = gains.sum()
-    return out
 
 
 def _crop(grid: OccupancyGrid, rr: int, rc: int, margin: int) -> tuple[int, int, int, int]:
