@@ -8,7 +8,7 @@ round. As FUEL's global tour does for frontier clusters, `tour_first`
    from every one picked before (one Dijkstra per representative on the plan's costmap, stopped once the ones before
    it are settled);
 2. solves the open travelling-salesman path from the robot through all of them exactly
-   (k ≤ 7: every order), once for each first stop;
+   (k ≤ 7, Held–Karp), once for each first stop;
 3. keeps the best-scored representative (greedy's choice) unless starting there makes the
    shortest path through all of them at least `regret_s` longer than the best start.
 
@@ -18,13 +18,13 @@ t95 / bound 8.2 -> 9.3). What it cannot see is the maze beyond the map: spiral 1
 corridor between its two innermost rings at 20 s for the way out, and comes back for it only
 at the end, 135 s of travel round the outer rings, out of time at coverage 0.93 — but at 20 s
 the regions in the map put the regret of that choice at 1.8 s. Every representative has the
-gain a goal needs, so each is a place the exploration goes before "done". Pure.
+gain a goal needs, so each is a place the exploration goes before "done". Pure; the path
+search is compiled (numba).
 """
 
 from __future__ import annotations
 
-import itertools
-
+import numba
 import numpy as np
 
 from mazebot.explore.dijkstra import dijkstra_within
@@ -63,20 +63,36 @@ def representatives(
     return picked, between[:n, :n]
 
 
-def best_path_by_first(start_s: np.ndarray, between_s: np.ndarray) -> np.ndarray:
+@numba.njit(cache=True)
+def best_path_by_first(
+    start_s: np.ndarray, between_s: np.ndarray
+) -> np.ndarray:  # pragma: no cover
     """For each node, the least total travel start_s[first] + Σ between_s[a, b] of an open
-    path through all nodes that starts there."""
+    path through all nodes that starts there: Held–Karp's subset recursion once per first node
+    (n ≤ 7: 2ⁿ · n² steps each), each path's sum taken in its own order, first stop first."""
     n = len(start_s)
+    full = (1 << n) - 1
     best = np.full(n, np.inf)
-    for perm in itertools.permutations(range(n)):
-        first = perm[0]
-        total = start_s[first]
-        for a, b in itertools.pairwise(perm):
-            total += between_s[a, b]
-            if total >= best[first]:
-                break
-        else:
-            best[first] = total
+    f = np.empty((1 << n, n))  # f[mask, last]: least travel through `mask`, ending at `last`
+    for first in range(n):
+        f[:, :] = np.inf
+        f[1 << first, first] = start_s[first]
+        for mask in range(1 << n):
+            if not mask & (1 << first):
+                continue
+            for last in range(n):
+                here = f[mask, last]
+                if not mask & (1 << last) or here == np.inf:
+                    continue
+                for nxt in range(n):
+                    if mask & (1 << nxt):
+                        continue
+                    m2 = mask | (1 << nxt)
+                    total = here + between_s[last, nxt]
+                    if total < f[m2, nxt]:
+                        f[m2, nxt] = total
+        for last in range(n):
+            best[first] = min(best[first], f[full, last])
     return best
 
 
