@@ -79,18 +79,18 @@ def test_the_strategy_asks_the_tour_only_for_a_new_goal(monkeypatch) -> None:
     """Six Dijkstras a second cost the step budget (the sweep on 9a620fa: 2.4 ms a step
     against 1.5, worst 63 ms); a goal held is kept unless another scores 1.3× better, so the
     tour is asked for a new goal only."""
-    import mazebot.explore.nbv as nbv
+    import mazebot.explore.nbv_goal as nbv_goal
     from mazebot.runner import RunSpec, run_episode
     from mazebot.world.model import Box, World
 
     asked: list[int] = []
-    real = nbv.tour_view
+    real = nbv_goal.tour_view
 
     def spy(plan, min_gain, regions, sep_s, regret_s):
         asked.append(regions)
         return real(plan, min_gain, regions, sep_s, regret_s)
 
-    monkeypatch.setattr(nbv, "tour_view", spy)
+    monkeypatch.setattr(nbv_goal, "tour_view", spy)
     world = World(3.0, 3.0, (Box(1.5, 1.5, 1.2, 0.3, 0.0),), Pose2D(0.5, 0.5, 0.0), "small")
     run_episode(RunSpec(world, strategy="nbv", mapper="truth", seed=1, time_s=60))
     assert 6 in asked and 1 in asked  # new goals, and goals held

@@ -41,16 +41,17 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from mazebot.explore import nbv_rays, nbv_tour
 from mazebot.explore.base import StrategyOutput, route_telemetry
 from mazebot.explore.bumps import BumpView
 from mazebot.explore.config import NbvConfig
 from mazebot.explore.nbv_escape import escape_heading, escape_turn, surroundings
+from mazebot.explore.nbv_goal import choose_goal
 from mazebot.explore.nbv_guard import ArcGuard
 from mazebot.explore.nbv_looks import LookLedger
 from mazebot.explore.nbv_motion import clear_chord, sweep_angle
 from mazebot.explore.nbv_plan import PlanParams, View, ViewPlan, plan_views
 from mazebot.explore.nbv_refusals import RefusalLedger
-from mazebot.explore.nbv_tour import tour_view
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Observation, Twist, wrap_angle
 from mazebot.obstacle_memory import ObstacleMemory
@@ -86,6 +87,8 @@ class NbvExplorer:
             laser, config.guard_memory_s, 4, robot.radius_m + config.guard_edge_m,
             robot.radius_m, robot.radius_m + config.guard_map_edge_m, config.guard_unseen_edge_m,
         )  # fmt: skip
+        nbv_rays.compile_ahead()  # no step of the run compiles a kernel
+        nbv_tour.compile_ahead()
         self.reset(rng)
 
     def use_memory(self, memory: ObstacleMemory) -> None:
@@ -96,13 +99,7 @@ class NbvExplorer:
 
     def reset(self, rng: np.random.Generator) -> None:
         c = self.cfg
-        self.params = PlanParams(
-            lethal_m=self.lethal_m, tight_m=c.tight_m, tight_cost=c.tight_cost, fast_m=c.fast_m, fast_unknown_m=c.fast_unknown_m, comfort_m=c.comfort_m,
-            comfort_penalty=c.comfort_penalty, fast_mps=c.fast_mps, slow_mps=c.slow_mps,
-            view_range_m=c.view_range_m, min_range_m=self.laser.range_min_m,
-            view_step_m=c.view_step_m, rays=c.rays, look_s=c.look_s, blind_m=c.blind_m,
-            decay_per_s=c.decay_per_s,
-        )  # fmt: skip
+        self.params = PlanParams.of(c, self.lethal_m, self.laser.range_min_m)
         self.rng = rng
         self.mode = "look"
         self.turn_left_rad = 2 * math.pi
@@ -214,32 +211,14 @@ class NbvExplorer:
                 self._start_turn(2 * math.pi)
             return
         self.confirmed = False
-        # the best score, unless the tour through the regions left would come back for another;
-        # asked only for a new goal (a goal held is kept unless another scores switch_gain
-        # times better: the tour, 6 Dijkstras, would rarely change it and cost every second)
-        fresh = self.goal is None or self.mode != "go"
-        tour = c.tour_regions if fresh else 1
-        best = tour_view(plan, c.min_gain_cells, tour, c.tour_sep_s, c.tour_regret_s) or views[0]
+        # a new goal, or the goal bumped on the way or held (`mazebot.explore.nbv_goal`)
         retry, self.retry = self.retry, None
-        if retry is not None:
-            # bumped on the way: keep the goal when a route round the contact reaches it, and
-            # penalise it only when none does (corridors 4: a press five cells short of the goal
-            # sent the robot 130 s away and back)
-            held = plan.view_at(retry.x_m, retry.y_m, self.params)
-            if held is not None and held.gain >= c.min_gain_cells:
-                best = held
-            else:
-                self._penalise(retry, t_s)
-        elif self.goal is not None and self.mode == "go":
-            # commit: the goal held is scored afresh (it may have left the best 40) and kept
-            # unless another scores switch_gain times better
-            held = plan.view_at(self.goal.x_m, self.goal.y_m, self.params)
-            if (
-                held is not None
-                and held.gain >= c.min_gain_cells
-                and best.score < c.switch_gain * held.score
-            ):
-                best = held
+        choice = choose_goal(
+            plan, views, self.params, c, self.goal if self.mode == "go" else None, retry
+        )
+        if choice.retry_failed and retry is not None:
+            self._penalise(retry, t_s)  # no route round the contact reaches it
+        best = choice.view
         p = obs.pose
         if math.hypot(best.x_m - p.x_m, best.y_m - p.y_m) < c.goal_tolerance_m:
             self._arrive(obs, grid, plan, best, t_s)

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
+from mazebot.explore.config import NbvConfig
 from mazebot.explore.dijkstra import dijkstra
 from mazebot.explore.nbv_rays import ray_cells, ray_gains, view_gains
 from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
@@ -60,6 +61,17 @@ class PlanParams:
     look_s: float  # time a look at the goal is expected to take
     decay_per_s: float  # utility = gain · exp(−decay · (travel + look)): near views first
     blind_m: float  # unknown within this of the robot is passable (the sensor's blind ring)
+
+    @staticmethod
+    def of(c: NbvConfig, lethal_m: float, min_range_m: float) -> PlanParams:
+        """The strategy's settings, its lethal distance and the sensor's minimum range."""
+        return PlanParams(
+            lethal_m=lethal_m, tight_m=c.tight_m, tight_cost=c.tight_cost, fast_m=c.fast_m,
+            fast_unknown_m=c.fast_unknown_m, comfort_m=c.comfort_m,
+            comfort_penalty=c.comfort_penalty, fast_mps=c.fast_mps, slow_mps=c.slow_mps,
+            view_range_m=c.view_range_m, min_range_m=min_range_m, view_step_m=c.view_step_m,
+            rays=c.rays, look_s=c.look_s, blind_m=c.blind_m, decay_per_s=c.decay_per_s,
+        )  # fmt: skip
 
 
 @dataclass(frozen=True, slots=True)
