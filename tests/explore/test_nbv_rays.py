@@ -7,6 +7,7 @@ import numpy as np
 
 from mazebot.explore.nbv_looks import SECTORS
 from mazebot.explore.nbv_rays import ray_cells, ray_gains, view_gains
+from mazebot.msgs import Pose2D
 
 FREE, OCC, UNK = 0, 1, 2
 RAYS, N_STEPS, STEP = 72, 80, 0.5  # 40 cells of reach
@@ -74,3 +75,21 @@ def test_many_candidates_in_one_call_count_as_each_alone() -> None:
     alone = [ray_gains(state, dud, int(r), int(c), RAYS, N_STEPS, 4, STEP).sum() for r, c in cand]
     np.testing.assert_array_equal(together, alone)
     assert together[0] == together[3] > 0  # the same cell twice: the same gain, not less
+
+
+def test_making_the_strategy_compiles_every_planning_kernel_a_run_calls() -> None:
+    """No step of a run compiles: a run adds no signature to the kernels made ahead."""
+    from mazebot.config import MazebotConfig
+    from mazebot.explore import nbv_rays, nbv_tour
+    from mazebot.plugins import make_strategy
+    from mazebot.runner import RunSpec, run_episode
+    from mazebot.world.model import Box, World
+
+    make_strategy("nbv", MazebotConfig(), np.random.default_rng(0))
+    kernels = (nbv_rays.view_gains, nbv_rays.ray_gains, nbv_rays.ray_cells)
+    kernels += (nbv_tour.best_path_by_first,)
+    before = [list(k.signatures) for k in kernels]
+    assert all(before)
+    world = World(3.0, 3.0, (Box(1.5, 1.5, 1.2, 0.3, 0.0),), Pose2D(0.5, 0.5, 0.0), "small")
+    run_episode(RunSpec(world, strategy="nbv", mapper="truth", seed=1, time_s=40))
+    assert [list(k.signatures) for k in kernels] == before

@@ -122,3 +122,14 @@ def view_gains(
         _cast(state, dud_bits, cand[i, 0], cand[i, 1], table, tag, i + 1, per_ray)
         out[i] = per_ray.sum()
     return out
+
+
+def compile_ahead() -> None:
+    """Compile the kernels now (or load them from numba's cache), with the argument types the
+    planner passes: called when the strategy is made, so that no step of a run pays for it
+    (the first arrival at a view calls `ray_gains` and `ray_cells`; on a cold cache a compile
+    is tenths of a second)."""
+    state, dud = np.zeros((2, 2), np.int8), np.zeros((2, 2), np.int64)
+    view_gains(state, dud, np.zeros((1, 2), np.int64), 8, 4, 1, 0.5)
+    ray_gains(state, dud, 0, 0, 8, 4, 1, 0.5)
+    ray_cells(state, dud, 0, 0, 8, 4, 1, 0.5)

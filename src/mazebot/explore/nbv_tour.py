@@ -96,6 +96,14 @@ def best_path_by_first(
     return best
 
 
+def compile_ahead() -> None:
+    """Compile `best_path_by_first` now (or load it from numba's cache): called when the
+    strategy is made. It is first called when a new goal has two regions to order, which may
+    be minutes into a run: there a cold cache's compile stalled a step 0.3 s (the sweep on
+    `9e8d46b`, the first run of each worker process)."""
+    best_path_by_first(np.zeros(2), np.zeros((2, 2)))
+
+
 def tour_first(
     travel_s: np.ndarray,
     cost: np.ndarray,
