@@ -66,8 +66,9 @@ def table(rows: list[dict[str, Any]]) -> str:
         "done < 0.99 | t95/bound median / worst | t95/rule bound median / worst | "
         "collisions: runs with 0 / worst | violations / penetration max m | "
         "mean speed m/s median / worst | rule's speed on the route m/s median | "
-        "ticks > 0.11 m/s median | step ms CPU mean / worst (wall worst) |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+        "ticks > 0.11 m/s median | ticks turning in place median | "
+        "step ms CPU mean / worst (wall worst) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
     )
     lines = []
     keys = sorted({(r["class"], r["strategy"], r["mapper"]) for r in rows})
@@ -94,6 +95,7 @@ def table(rows: list[dict[str, Any]]) -> str:
             f"{_med_worst(sp, min)} | "
             f"{f'{statistics.median(rsp):.3f}' if rsp else '—'} | "
             f"{statistics.median(r['fast_share'] for r in rs):.2f} | "
+            f"{statistics.median(r.get('turn_in_place_share', 0.0) for r in rs):.2f} | "
             f"{_step(rs)} |"
         )
     return head + "\n".join(lines) + "\n"
