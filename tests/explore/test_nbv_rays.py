@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from mazebot.explore.nbv_looks import SECTORS
-from mazebot.explore.nbv_rays import ray_cells, ray_gains, view_gains
+from mazebot.explore.nbv_rays import ray_cast, view_gains
 from mazebot.msgs import Pose2D
 
 FREE, OCC, UNK = 0, 1, 2
@@ -18,6 +18,14 @@ def _corridor() -> np.ndarray:
     state = np.full((21, 60), FREE, dtype=np.int8)
     state[:, 20:] = UNK
     return state
+
+
+def ray_gains(*args: object) -> np.ndarray:
+    return ray_cast(*args)[0]
+
+
+def ray_cells(*args: object) -> np.ndarray:
+    return ray_cast(*args)[1]
 
 
 def _no_dud(state: np.ndarray) -> np.ndarray:
@@ -86,7 +94,7 @@ def test_making_the_strategy_compiles_every_planning_kernel_a_run_calls() -> Non
     from mazebot.world.model import Box, World
 
     make_strategy("nbv", MazebotConfig(), np.random.default_rng(0))
-    kernels = (nbv_rays.view_gains, nbv_rays.ray_gains, nbv_rays.ray_cells)
+    kernels = (nbv_rays.view_gains, nbv_rays.ray_cast)
     kernels += (nbv_tour.best_path_by_first,)
     before = [list(k.signatures) for k in kernels]
     assert all(before)

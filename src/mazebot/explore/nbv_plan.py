@@ -34,7 +34,7 @@ from scipy import ndimage
 
 from mazebot.explore.config import NbvConfig
 from mazebot.explore.dijkstra import dijkstra
-from mazebot.explore.nbv_rays import ray_cells, ray_gains, view_gains
+from mazebot.explore.nbv_rays import ray_cast, view_gains
 from mazebot.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from mazebot.msgs import Pose2D
 
@@ -155,7 +155,7 @@ class ViewPlan:
         rc = self._rc(pose.x_m, pose.y_m)
         if rc is None:
             return np.zeros((0, 2))
-        seen = ray_cells(self.state, self.dud_bits, rc[0], rc[1], p.rays, *_steps(p, self.res_m))
+        _, seen = ray_cast(self.state, self.dud_bits, rc[0], rc[1], p.rays, *_steps(p, self.res_m))
         rr, cc = np.nonzero(seen)
         return np.column_stack([
             self.origin_x_m + (self.col0 + cc + 0.5) * self.res_m,
@@ -168,7 +168,7 @@ class ViewPlan:
         rc = self._rc(pose.x_m, pose.y_m)
         if rc is None:
             return np.zeros(p.rays)
-        return ray_gains(self.state, self.dud_bits, rc[0], rc[1], p.rays, *_steps(p, self.res_m))
+        return ray_cast(self.state, self.dud_bits, rc[0], rc[1], p.rays, *_steps(p, self.res_m))[0]
 
 
 def _steps(p: PlanParams, res_m: float) -> tuple[int, int, float]:

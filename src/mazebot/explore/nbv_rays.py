@@ -79,27 +79,16 @@ def _cast(
 
 
 @numba.njit(cache=True)
-def ray_gains(
+def ray_cast(
     state: np.ndarray, dud_bits: np.ndarray, r0: int, c0: int, rays: int, n_steps: int,
     min_steps: int, step: float,
-) -> np.ndarray:  # pragma: no cover - compiled  # fmt: skip
-    """Per-ray gains (world angle k·2π/rays) from cell (r0, c0)."""
-    table = _table(rays, n_steps, step, min_steps)
-    out = np.zeros(rays)
-    _cast(state, dud_bits, r0, c0, table, np.zeros(state.shape, np.int32), 1, out)
-    return out
-
-
-@numba.njit(cache=True)
-def ray_cells(
-    state: np.ndarray, dud_bits: np.ndarray, r0: int, c0: int, rays: int, n_steps: int,
-    min_steps: int, step: float,
-) -> np.ndarray:  # pragma: no cover - compiled  # fmt: skip
-    """The cells counted as gain from (r0, c0): a boolean mask of `state`'s shape."""
-    table = _table(rays, n_steps, step, min_steps)
+) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover - compiled  # fmt: skip
+    """From cell (r0, c0): the per-ray gains (world angle k·2π/rays) and the counted cells (a
+    boolean mask of `state`'s shape)."""
     tag = np.zeros(state.shape, np.int32)
-    _cast(state, dud_bits, r0, c0, table, tag, 1, np.zeros(rays))
-    return tag == 1
+    out = np.zeros(rays)
+    _cast(state, dud_bits, r0, c0, _table(rays, n_steps, step, min_steps), tag, 1, out)
+    return out, tag == 1
 
 
 @numba.njit(cache=True)
@@ -127,9 +116,8 @@ def view_gains(
 def compile_ahead() -> None:
     """Compile the kernels now (or load them from numba's cache), with the argument types the
     planner passes: called when the strategy is made, so that no step of a run pays for it
-    (the first arrival at a view calls `ray_gains` and `ray_cells`; on a cold cache a compile
-    is tenths of a second)."""
+    (the first arrival at a view calls `ray_cast`; on a cold cache a compile is tenths of a
+    second)."""
     state, dud = np.zeros((2, 2), np.int8), np.zeros((2, 2), np.int64)
     view_gains(state, dud, np.zeros((1, 2), np.int64), 8, 4, 1, 0.5)
-    ray_gains(state, dud, 0, 0, 8, 4, 1, 0.5)
-    ray_cells(state, dud, 0, 0, 8, 4, 1, 0.5)
+    ray_cast(state, dud, 0, 0, 8, 4, 1, 0.5)
