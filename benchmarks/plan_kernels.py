@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 import mazebot.explore.nbv as nbv
+from mazebot.explore.nbv_plan import _steps
 from mazebot.explore.nbv_tour import best_path_by_first
 from mazebot.runner import RunSpec, run_episode
 from mazebot.world.random_kinds import kind_world
@@ -69,9 +70,7 @@ def main() -> None:
     run_episode(RunSpec(world, strategy="nbv", mapper="slam", seed=seed, time_s=a.time))
     nbv.plan_views = inner  # type: ignore[assignment]
     plan, params = kept["plan"], kept["args"][2]
-    res = plan.res_m
-    step = 0.5 * res
-    steps = (int(params.view_range_m / step), int(params.min_range_m / step), step / res)
+    steps = _steps(params, plan.res_m)  # the planner's own ray steps
     cand = np.ascontiguousarray(plan.cand, dtype=np.int64)
 
     def gains() -> Any:

@@ -95,3 +95,25 @@ def test_the_strategy_asks_the_tour_only_for_a_new_goal(monkeypatch) -> None:
     run_episode(RunSpec(world, strategy="nbv", mapper="truth", seed=1, time_s=60))
     assert 6 in asked and 1 in asked  # new goals, and goals held
     assert asked.count(6) < asked.count(1)
+
+
+def test_the_path_search_finds_the_least_open_path_of_every_order() -> None:
+    """Held–Karp against every permutation: seeded cases, ties (rounded times) and an
+    unreachable pair included."""
+    import itertools
+
+    rng = np.random.default_rng(7)
+    for case in range(60):
+        n = int(rng.integers(1, 8))
+        xy = rng.uniform(0.0, 60.0, (n, 2))
+        between = np.hypot(xy[:, None, 0] - xy[None, :, 0], xy[:, None, 1] - xy[None, :, 1])
+        start = rng.uniform(5.0, 60.0, n)
+        if case % 3 == 0:
+            between, start = np.round(between), np.round(start)
+        if case % 7 == 0 and n > 2:
+            between[0, 1] = between[1, 0] = 1e6
+        want = np.full(n, np.inf)
+        for perm in itertools.permutations(range(n)):
+            total = start[perm[0]] + sum(between[a, b] for a, b in itertools.pairwise(perm))
+            want[perm[0]] = min(want[perm[0]], total)
+        np.testing.assert_allclose(best_path_by_first(start, between), want, rtol=1e-12)

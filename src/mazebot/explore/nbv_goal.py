@@ -37,13 +37,14 @@ def choose_goal(
 ) -> GoalChoice:
     """`views`: the plan's views with gain enough, best first (not empty); `held`: the goal
     being driven to (None when there is none); `retry`: a goal bumped on the way."""
+    if retry is not None:
+        again = plan.view_at(retry.x_m, retry.y_m, params)
+        if again is not None and again.gain >= cfg.min_gain_cells:
+            return GoalChoice(again, False)  # kept: no tour needed
     regions = cfg.tour_regions if held is None else 1
     best = tour_view(plan, cfg.min_gain_cells, regions, cfg.tour_sep_s, cfg.tour_regret_s)
     best = best or views[0]
     if retry is not None:
-        again = plan.view_at(retry.x_m, retry.y_m, params)
-        if again is not None and again.gain >= cfg.min_gain_cells:
-            return GoalChoice(again, False)
         return GoalChoice(best, True)
     if held is not None:
         now = plan.view_at(held.x_m, held.y_m, params)

@@ -17,8 +17,9 @@ remembered bump points.
    stopped by occupied ones, by unknown cells touching them and between two blocking cells
    that touch only at a corner, within `view_range_m`, none nearer than the sensor's minimum
    range; unknown cells within 0.10 m of an obstacle, which coverage does not count either,
-   let rays through but add nothing; the compiled rays are `mazebot.explore.nbv_rays`), discounted by the time to get there and look: utility = gain · exp(−decay · time)
-   (as receding-horizon next-best-view planners weigh it), so nearby views are taken first and
+   let rays through but add nothing; the compiled rays are `mazebot.explore.nbv_rays`),
+   discounted by the time to get there and look: utility = gain · exp(−decay · time) (as
+   receding-horizon next-best-view planners weigh it), so nearby views are taken first and
    the robot does not leave small pockets behind to come back for.
 
 The result answers paths, clearances and per-direction gains on demand. No I/O, no clock.
@@ -282,10 +283,10 @@ def plan_views(
     views: list[View] = []
     gains = score = np.zeros(len(cand))
     pen = np.zeros(len(cand), dtype=bool)
+    # C order always (argwhere's is F, one candidate's is both): one compiled signature
+    cells = np.ascontiguousarray(cand, dtype=np.int64)
     if len(cand):
         n_steps, min_steps, step = _steps(p, res)
-        # C order always (argwhere's is F, one candidate's is both): one compiled signature
-        cells = np.ascontiguousarray(cand, dtype=np.int64)
         gains = view_gains(state, dud_bits, cells, p.rays, n_steps, min_steps, step)
         t = travel[cand[:, 0], cand[:, 1]]
         score = gains * np.exp(-p.decay_per_s * (t + p.look_s))
@@ -301,5 +302,5 @@ def plan_views(
             if gains[i] > 0
         ]
     return ViewPlan(tuple(views), travel, parent, state, clearance, unk_m, dud_bits, r0, c0, res,
-                    grid.origin_x_m, grid.origin_y_m, p.fast_m - p.fast_unknown_m, cost,
-                    np.ascontiguousarray(cand, dtype=np.int64), gains, score, pen)  # fmt: skip
+                    grid.origin_x_m, grid.origin_y_m, p.fast_m - p.fast_unknown_m, cost, cells,
+                    gains, score, pen)  # fmt: skip
