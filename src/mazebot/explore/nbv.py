@@ -53,7 +53,7 @@ from mazebot.explore.nbv_motion import clear_chord, sweep_angle
 from mazebot.explore.nbv_plan import PlanParams, View, ViewPlan, plan_views
 from mazebot.explore.nbv_refusals import RefusalLedger
 from mazebot.mapping.grid import OccupancyGrid
-from mazebot.msgs import Observation, Twist, wrap_angle
+from mazebot.msgs import Observation, Pose2D, Twist, wrap_angle
 from mazebot.obstacle_memory import ObstacleMemory
 from mazebot.safety_config import SafetyConfig
 from mazebot.sections import LaserConfig, RobotConfig
@@ -240,10 +240,16 @@ class NbvExplorer:
     ) -> None:
         """At a viewpoint: sweep the directions with unknown in sight, then don't pick it again
         soon (what it still shows cannot be seen from exactly here)."""
-        c = self.cfg
-        gains = plan.ray_gains(obs.pose, self.params)
+        c, p = self.cfg, obs.pose
+        gains = plan.ray_gains(p, self.params)
         angle = sweep_angle(gains, obs.pose.yaw_rad, c.fov_half_rad)
-        self.looks.promise(plan.gain_cells(obs.pose, self.params), (obs.pose.x_m, obs.pose.y_m))
+        # the look promises what the view promised, not only what this pose sees: arrived within
+        # `goal_tolerance_m` but short of the view (behind a corner that refuses the robot), a
+        # look that reveals none of it counts as failed, so the view is not chosen again and
+        # again (random 45: arrived 9 times in 90 s at coverage 1.000, seeing none of its cells)
+        here = plan.gain_cells(obs.pose, self.params)
+        there = plan.gain_cells(Pose2D(view.x_m, view.y_m, 0.0), self.params)
+        self.looks.promise(np.unique(np.concatenate([here, there]), axis=0), (p.x_m, p.y_m))
         self.penalised.append((view.x_m, view.y_m, c.penalty_radius_m, t_s + c.penalty_s))
         self.goal, self.path = None, []
         if abs(angle) > 0.05:
