@@ -264,3 +264,29 @@ def test_the_view_kernel_gets_c_ordered_cells_with_many_candidates_or_one(monkey
     plan_views(OccupancyGrid(0.05, -2.5, -2.5, one), Pose2D(0.025, 0.025, 0.0), P)
     assert len(got) == 2 and len(got[0]) > 1 and len(got[1]) == 1
     assert all(c.flags.c_contiguous and c.dtype == np.int64 for c in got)
+
+
+def test_a_look_short_of_its_view_promises_the_views_cells_so_it_is_not_chosen_forever() -> None:
+    """Random 45: the robot came within `goal_tolerance_m` of a view behind a box corner it
+    could not pass, looked from where it stood (which saw none of the view's cells) and,
+    since that look promised nothing, picked the same view again: 9 arrivals in 90 s. The
+    look now promises the view's cells too; two such looks give them up from that side (the
+    old look gave up only its own cells: the view still promised 118)."""
+    s = make_strategy("nbv", MazebotConfig(), np.random.default_rng(0))
+    g = room(20)
+    plan = plan_views(g, Pose2D(0.0, 0.0, 0.0), s.params)
+    view = plan.views[0]
+    here = Pose2D(view.x_m - 0.14, view.y_m, 0.0)  # within the tolerance, short of the view
+    seen_here = {tuple(c) for c in plan.gain_cells(here, s.params).round(3)}
+    only_there = [
+        c for c in plan.gain_cells(Pose2D(view.x_m, view.y_m, 0.0), s.params)
+        if tuple(c.round(3)) not in seen_here
+    ]  # fmt: skip
+    assert len(only_there) >= 5
+    obs = Observation(9.0, Odometry(9.0, here), None, False, (False,) * 3, here)
+    for _ in range(2):  # two arrivals, nothing revealed
+        s._arrive(obs, g, plan, view, 9.0)
+        s.looks.settle(g)
+    after = plan_views(g, Pose2D(0.0, 0.0, 0.0), s.params, dud=s.looks.dud)
+    held = after.view_at(view.x_m, view.y_m, s.params)
+    assert held is not None and held.gain < s.cfg.min_gain_cells  # not worth going to

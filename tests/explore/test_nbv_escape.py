@@ -83,7 +83,7 @@ def test_pinned_nbv_turns_away_then_drives_out_instead_of_backing_into_the_wedge
     assert out.status == "bumper"
     assert out.twist.linear_x == 0 and abs(out.twist.angular_z) > 0  # turning to face out
     esc = s.escape
-    assert esc is not None and abs(abs(esc[0]) - math.pi) < 0.3  # away from the wall: back
+    assert esc is not None and abs(abs(esc.yaw_rad) - math.pi) < 0.3  # away from the wall: back
 
 
 def test_the_escape_turn_slides_a_side_contact_back_never_across_the_front() -> None:
@@ -109,7 +109,7 @@ def test_pinned_with_the_right_bumper_pressed_nbv_turns_left_round_to_the_escape
     s.step(_obs(10.0, right), g, 10.0)  # the first press: back off
     out = s.step(_obs(11.2, right), g, 11.2)  # backing off moved nothing: pinned
     esc = s.escape
-    assert esc is not None and wrap_angle(esc[0]) < -0.2  # the way out turns right
+    assert esc is not None and wrap_angle(esc.yaw_rad) < -0.2  # the way out turns right
     assert out.twist.linear_x == 0 and out.twist.angular_z > 0  # ... but it turns left
     out = s.step(_obs(11.3, (False,) * 3), g, 11.3)  # released: still the same way round
     assert out.twist.angular_z > 0

@@ -45,7 +45,7 @@ from mazebot.explore import nbv_rays, nbv_tour
 from mazebot.explore.base import StrategyOutput, route_telemetry
 from mazebot.explore.bumps import BumpView
 from mazebot.explore.config import NbvConfig
-from mazebot.explore.nbv_escape import escape_heading, escape_turn, surroundings
+from mazebot.explore.nbv_escape import Escape, escape_move, plan_escape, surroundings
 from mazebot.explore.nbv_goal import choose_goal
 from mazebot.explore.nbv_guard import ArcGuard
 from mazebot.explore.nbv_looks import LookLedger
@@ -118,8 +118,7 @@ class NbvExplorer:
         self.backup_until_s = -1.0
         self.last_bump: tuple[float, float, float] | None = None  # t, x, y of the last bump
         self.held_from: tuple[float, float] | None = None  # x, y of a back-off still pressed
-        # yaw, x, y, until, turn sign (0: the shorter way)
-        self.escape: tuple[float, float, float, float, float] | None = None
+        self.escape: Escape | None = None
         self.best_dist_m = math.inf  # least remaining travel to the goal so far, s
         self.progress_t_s = 0.0
         self.looks.reset()
@@ -239,14 +238,14 @@ class NbvExplorer:
         self, obs: Observation, grid: OccupancyGrid, plan: ViewPlan, view: View, t_s: float
     ) -> None:
         """At a viewpoint: sweep the directions with unknown in sight, then don't pick it again
-        soon (what it still shows cannot be seen from exactly here)."""
+        soon (what it still shows cannot be seen from exactly here). The look promises the
+        view's cells as well as the pose's: arrived within `goal_tolerance_m` but short of the
+        view, behind a corner that refuses the robot, a look that saw none of them counted
+        nothing, and the view was chosen again and again (random 45: 9 arrivals in 90 s)."""
         c, p = self.cfg, obs.pose
         gains = plan.ray_gains(p, self.params)
         angle = sweep_angle(gains, obs.pose.yaw_rad, c.fov_half_rad)
-        # the look promises what the view promised, not only what this pose sees: arrived within
-        # `goal_tolerance_m` but short of the view (behind a corner that refuses the robot), a
-        # look that reveals none of it counts as failed, so the view is not chosen again and
-        # again (random 45: arrived 9 times in 90 s at coverage 1.000, seeing none of its cells)
+        # the view's cells too: short of it behind a corner, it must not be chosen forever
         here = plan.gain_cells(obs.pose, self.params)
         there = plan.gain_cells(Pose2D(view.x_m, view.y_m, 0.0), self.params)
         self.looks.promise(np.unique(np.concatenate([here, there]), axis=0), (p.x_m, p.y_m))
@@ -339,34 +338,27 @@ class NbvExplorer:
 
     def _start_escape(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> None:
         """Face away from everything near (map cells, contacts, remembered returns), then drive
-        out `escape_m`."""
+        out `escape_m` (`mazebot.explore.nbv_escape`)."""
         c, p = self.cfg, obs.pose
-        reach = c.escape_reach_m
-        near = self.guard.returns_near(obs.odom.pose, reach)
-        allp = surroundings(grid, p, obs.odom.pose, self.contacts.array(), near, reach)
-        yaw = escape_heading(allp, self.contacts.radius_m, reach, wrap_angle(p.yaw_rad + math.pi))
-        err = wrap_angle(yaw - p.yaw_rad)
-        turn = escape_turn(err, obs.bumpers)  # a side contact slides back, not across the front
-        extra_s = (abs(turn) - abs(err)) / c.turn_radps
-        sign = 0.0 if turn == err else math.copysign(1.0, turn)
-        self.escape = (yaw, p.x_m, p.y_m, t_s + c.escape_s + extra_s, sign)
+        near = self.guard.returns_near(obs.odom.pose, c.escape_reach_m)
+        pts = surroundings(grid, p, obs.odom.pose, self.contacts.array(), near, c.escape_reach_m)
+        self.escape = plan_escape(
+            pts, p, obs.bumpers, self.contacts.radius_m, c.escape_reach_m, c.turn_radps,
+            t_s + c.escape_s,
+        )  # fmt: skip
         self.goal, self.path, self.mode = None, [], "plan"
 
     def _escaping(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> Twist | None:
-        c, p = self.cfg, obs.pose
+        c = self.cfg
         assert self.escape is not None
-        yaw, x0, y0, until, sign = self.escape
-        if t_s >= until or math.hypot(p.x_m - x0, p.y_m - y0) >= c.escape_m:
-            self.escape = None
-            self.next_plan_s = t_s
+        move, val = escape_move(self.escape, obs.pose, t_s, c.escape_m)
+        if move == "over":
+            self.escape, self.next_plan_s = None, t_s
             return None
-        err = wrap_angle(yaw - p.yaw_rad)
-        way = sign if sign != 0.0 else math.copysign(1.0, err)
-        left = (way * err) % (2.0 * math.pi)  # still to turn that way, [0, 2π)
-        if 0.2 < left < 2.0 * math.pi - 0.2:
-            return Twist(0.0, c.turn_radps * way)
+        if move == "turn":
+            return Twist(0.0, c.turn_radps * val)
         return self.guard.steer(
-            obs, grid, self.contacts.array(), Twist(c.slow_mps, 1.5 * err), 0.5, c.turn_radps, err
+            obs, grid, self.contacts.array(), Twist(c.slow_mps, 1.5 * val), 0.5, c.turn_radps, val
         )
 
     def _bumped(self, t_s: float) -> None:

@@ -11,17 +11,20 @@ nearer than `reach_m`, weighted by the inverse square of the edge gap, so the ne
 dominates and a wedge's two sides cancel to its open mouth. `escape_turn` turns to face it
 so that a contact on a side bumper slides back along the body, never across the front: turning
 the short way would sweep the front bumpers over it, one press each (random maze 2, seed 2:
-three presses of one contact). Pure: points in, an angle out.
+three presses of one contact). `plan_escape` puts these together into an `Escape`, and
+`escape_move` says, tick by tick, whether to turn, drive out or stop. Pure: points in, an angle
+out.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from mazebot.mapping.grid import OCCUPIED, OccupancyGrid
-from mazebot.msgs import Pose2D
+from mazebot.msgs import Pose2D, wrap_angle
 
 
 def escape_turn(err_rad: float, bumpers: tuple[bool, bool, bool]) -> float:
@@ -92,3 +95,47 @@ def surroundings(
         rx, ry = returns_rel[:, 0], returns_rel[:, 1]
         pts.append(np.column_stack([ca * rx - sa * ry, sa * rx + ca * ry]))
     return np.concatenate(pts)
+
+
+@dataclass(frozen=True, slots=True)
+class Escape:
+    """Face `yaw_rad` (turning the way `sign`, 0: the shorter way), then drive out from
+    (`x_m`, `y_m`); over at `until_s`."""
+
+    yaw_rad: float
+    x_m: float
+    y_m: float
+    until_s: float
+    sign: float
+
+
+def plan_escape(
+    rel_pts: np.ndarray,
+    pose: Pose2D,
+    bumpers: tuple[bool, bool, bool],
+    radius_m: float,
+    reach_m: float,
+    turn_radps: float,
+    until_s: float,
+) -> Escape:
+    """The escape from `pose` away from `rel_pts` (`surroundings`), over at `until_s` plus the
+    time the long way round adds at `turn_radps`."""
+    yaw = escape_heading(rel_pts, radius_m, reach_m, wrap_angle(pose.yaw_rad + math.pi))
+    err = wrap_angle(yaw - pose.yaw_rad)
+    turn = escape_turn(err, bumpers)  # a side contact slides back, not across the front
+    extra_s = (abs(turn) - abs(err)) / turn_radps
+    sign = 0.0 if turn == err else math.copysign(1.0, turn)
+    return Escape(yaw, pose.x_m, pose.y_m, until_s + extra_s, sign)
+
+
+def escape_move(esc: Escape, pose: Pose2D, t_s: float, out_m: float) -> tuple[str, float]:
+    """("over", 0) once the time is up or the robot is `out_m` from the start; ("turn", ±1,
+    the way) while it still faces more than 0.2 rad off; else ("drive", the heading error)."""
+    if t_s >= esc.until_s or math.hypot(pose.x_m - esc.x_m, pose.y_m - esc.y_m) >= out_m:
+        return "over", 0.0
+    err = wrap_angle(esc.yaw_rad - pose.yaw_rad)
+    way = esc.sign if esc.sign != 0.0 else math.copysign(1.0, err)
+    left = (way * err) % (2.0 * math.pi)  # still to turn that way, [0, 2π)
+    if 0.2 < left < 2.0 * math.pi - 0.2:
+        return "turn", way
+    return "drive", err
