@@ -8,7 +8,14 @@ import numpy as np
 import pytest
 
 from mazebot.config import MazebotConfig
-from mazebot.explore.nbv_escape import escape_heading, escape_turn, occupied_near, surroundings
+from mazebot.explore.nbv_escape import (
+    escape_heading,
+    escape_move,
+    escape_turn,
+    occupied_near,
+    plan_escape,
+    surroundings,
+)
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Observation, Odometry, Pose2D, wrap_angle
 from mazebot.plugins import make_strategy
@@ -113,3 +120,25 @@ def test_pinned_with_the_right_bumper_pressed_nbv_turns_left_round_to_the_escape
     assert out.twist.linear_x == 0 and out.twist.angular_z > 0  # ... but it turns left
     out = s.step(_obs(11.3, (False,) * 3), g, 11.3)  # released: still the same way round
     assert out.twist.angular_z > 0
+
+
+def test_an_escape_turns_the_planned_way_then_drives_and_is_over_when_out_or_late() -> None:
+    """`plan_escape` and `escape_move`, pure: a wall ahead gives a heading behind; a right
+    contact turns the long way (left) and has the extra turning time; the escape is over once
+    the robot is `out_m` from where it began or its time is up."""
+    pose = Pose2D(0.0, 0.0, 0.0)
+    ahead = np.array([[0.25, -0.05], [0.25, 0.0], [0.25, 0.05]])
+    esc = plan_escape(ahead, pose, (False, False, False), 0.178, 0.45, 1.0, 10.0)
+    assert abs(abs(esc.yaw_rad) - math.pi) < 1e-6 and esc.until_s == 10.0
+    assert escape_move(esc, pose, 5.0, 0.12)[0] == "turn"
+    move, err = escape_move(esc, Pose2D(0.0, 0.0, esc.yaw_rad - 0.1), 5.0, 0.12)
+    assert move == "drive" and err == pytest.approx(0.1)
+    assert escape_move(esc, Pose2D(-0.13, 0.0, math.pi), 5.0, 0.12)[0] == "over"
+    assert escape_move(esc, pose, 10.0, 0.12)[0] == "over"
+    right_front = np.array([[0.2, -0.2]])  # out is to the left-back; a right contact
+    esc = plan_escape(right_front, pose, (False, False, True), 0.178, 0.45, 1.0, 10.0)
+    assert esc.sign == 0.0 and esc.yaw_rad > 0  # the shorter way is already left: taken
+    left_front = np.array([[0.2, 0.2]])  # out is to the right-back, but the contact is right
+    esc = plan_escape(left_front, pose, (False, False, True), 0.178, 0.45, 1.0, 10.0)
+    assert esc.sign > 0 and esc.until_s > 10.0  # the long way left, with time for it
+    assert escape_move(esc, pose, 5.0, 0.12) == ("turn", 1.0)

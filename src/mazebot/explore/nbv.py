@@ -244,9 +244,9 @@ class NbvExplorer:
         nothing, and the view was chosen again and again (random 45: 9 arrivals in 90 s)."""
         c, p = self.cfg, obs.pose
         gains = plan.ray_gains(p, self.params)
-        angle = sweep_angle(gains, obs.pose.yaw_rad, c.fov_half_rad)
+        angle = sweep_angle(gains, p.yaw_rad, c.fov_half_rad)
         # the view's cells too: short of it behind a corner, it must not be chosen forever
-        here = plan.gain_cells(obs.pose, self.params)
+        here = plan.gain_cells(p, self.params)
         there = plan.gain_cells(Pose2D(view.x_m, view.y_m, 0.0), self.params)
         self.looks.promise(np.unique(np.concatenate([here, there]), axis=0), (p.x_m, p.y_m))
         self.penalised.append((view.x_m, view.y_m, c.penalty_radius_m, t_s + c.penalty_s))

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -128,7 +129,9 @@ def plan_escape(
     return Escape(yaw, pose.x_m, pose.y_m, until_s + extra_s, sign)
 
 
-def escape_move(esc: Escape, pose: Pose2D, t_s: float, out_m: float) -> tuple[str, float]:
+def escape_move(
+    esc: Escape, pose: Pose2D, t_s: float, out_m: float
+) -> tuple[Literal["over", "turn", "drive"], float]:
     """("over", 0) once the time is up or the robot is `out_m` from the start; ("turn", ±1,
     the way) while it still faces more than 0.2 rad off; else ("drive", the heading error)."""
     if t_s >= esc.until_s or math.hypot(pose.x_m - esc.x_m, pose.y_m - esc.y_m) >= out_m:
