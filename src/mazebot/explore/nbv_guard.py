@@ -34,6 +34,10 @@ from mazebot.sections import LaserConfig
 
 _DW_RADPS = (0.0, 0.3, -0.3, 0.6, -0.6, 1.0, -1.0)  # tried in this order, nearest first
 ROUTE_SLACK_M = 0.035 + 0.01  # a map cell's half-diagonal, and 1 cm
+# the least edge gap a squeeze may leave to a remembered return: the nearest return of a flank
+# beside the 60° view reads 1-3 cm more room than the truth (dense 29: two side presses at
+# 0.5 cm; 1.5 cm: 1 press, the 116-run sweep 109 runs identical and no worse)
+RETURN_FLOOR_M = 0.015
 _REACH_M = 0.6  # memory chunks farther than this from the arc are skipped
 _NO_SEEN = SeenView(np.zeros((1, 1)), 0.0, 1.0, math.inf, 1.0, 0.0, 0.0, 0.0)  # occupied only
 
@@ -221,7 +225,8 @@ class ArcGuard:
         than a layer's minimum already, an arc may not bring it nearer still. `route_m` is the
         planner's least centre clearance (to occupied cell centres) along the route ahead: a
         squeeze the planner chose (a gap 0.42 m wide) is allowed that near, less a cell's
-        half-diagonal and 1 cm, never nearer than the robot's edge to a return. Unseen unknown
+        half-diagonal and 1 cm, never nearer than `RETURN_FLOOR_M` from the robot's edge to a
+        return. Unseen unknown
         cells (`unseen_edge_m`) take no such allowance; when only they refuse every arc,
         `look_rad` is set and the turn is toward the nearest not looked at lately, while it
         lies outside the view."""
@@ -241,7 +246,7 @@ class ArcGuard:
         here_unseen = self.unseen_nearest_m(unseen, pm, 0.0, 0.0) if unseen_on else math.inf
         need_unseen = unseen_m if here_unseen >= unseen_m else here_unseen - 0.001
         floor = route_m - ROUTE_SLACK_M
-        min_m = min(self.min_m, max(floor, self.radius_m + 0.005))
+        min_m = min(self.min_m, max(floor, self.radius_m + RETURN_FLOOR_M))
         map_min_m = min(self.map_min_m, max(floor, self.radius_m - 0.01))
         need = min_m if here >= min_m else here - 0.001
         need_map = map_min_m if here_map >= map_min_m else here_map - 0.001
