@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 import mazebot.explore.nbv as nbv
-from mazebot.explore.nbv_plan import _steps
+from mazebot.explore.nbv_plan import ray_steps
 from mazebot.explore.nbv_tour import best_path_by_first
 from mazebot.runner import RunSpec, run_episode
 from mazebot.world.random_kinds import kind_world
@@ -70,7 +70,7 @@ def main() -> None:
     run_episode(RunSpec(world, strategy="nbv", mapper="slam", seed=seed, time_s=a.time))
     nbv.plan_views = inner  # type: ignore[assignment]
     plan, params = kept["plan"], kept["args"][2]
-    steps = _steps(params, plan.res_m)  # the planner's own ray steps
+    steps = ray_steps(params, plan.res_m)  # the planner's own ray steps
     cand = np.ascontiguousarray(plan.cand, dtype=np.int64)
 
     def gains() -> Any:

@@ -130,15 +130,16 @@ def test_an_escape_turns_the_planned_way_then_drives_and_is_over_when_out_or_lat
     ahead = np.array([[0.25, -0.05], [0.25, 0.0], [0.25, 0.05]])
     esc = plan_escape(ahead, pose, (False, False, False), 0.178, 0.45, 1.0, 10.0)
     assert abs(abs(esc.yaw_rad) - math.pi) < 1e-6 and esc.until_s == 10.0
-    assert escape_move(esc, pose, 5.0, 0.12)[0] == "turn"
-    move, err = escape_move(esc, Pose2D(0.0, 0.0, esc.yaw_rad - 0.1), 5.0, 0.12)
-    assert move == "drive" and err == pytest.approx(0.1)
-    assert escape_move(esc, Pose2D(-0.13, 0.0, math.pi), 5.0, 0.12)[0] == "over"
-    assert escape_move(esc, pose, 10.0, 0.12)[0] == "over"
+    assert escape_move(esc, pose, 5.0, 0.12).move == "turn"
+    step = escape_move(esc, Pose2D(0.0, 0.0, esc.yaw_rad - 0.1), 5.0, 0.12)
+    assert step.move == "drive" and step.err_rad == pytest.approx(0.1)
+    assert escape_move(esc, Pose2D(-0.13, 0.0, math.pi), 5.0, 0.12).move == "over"
+    assert escape_move(esc, pose, 10.0, 0.12).move == "over"
     right_front = np.array([[0.2, -0.2]])  # out is to the left-back; a right contact
     esc = plan_escape(right_front, pose, (False, False, True), 0.178, 0.45, 1.0, 10.0)
     assert esc.sign == 0.0 and esc.yaw_rad > 0  # the shorter way is already left: taken
     left_front = np.array([[0.2, 0.2]])  # out is to the right-back, but the contact is right
     esc = plan_escape(left_front, pose, (False, False, True), 0.178, 0.45, 1.0, 10.0)
     assert esc.sign > 0 and esc.until_s > 10.0  # the long way left, with time for it
-    assert escape_move(esc, pose, 5.0, 0.12) == ("turn", 1.0)
+    step = escape_move(esc, pose, 5.0, 0.12)
+    assert step.move == "turn" and step.way == 1.0

@@ -243,10 +243,9 @@ class NbvExplorer:
         view, behind a corner that refuses the robot, a look that saw none of them counted
         nothing, and the view was chosen again and again (random 45: 9 arrivals in 90 s)."""
         c, p = self.cfg, obs.pose
-        gains = plan.ray_gains(p, self.params)
+        gains, here = plan.rays_from(p, self.params)
         angle = sweep_angle(gains, p.yaw_rad, c.fov_half_rad)
         # the view's cells too: short of it behind a corner, it must not be chosen forever
-        here = plan.gain_cells(p, self.params)
         there = plan.gain_cells(Pose2D(view.x_m, view.y_m, 0.0), self.params)
         self.looks.promise(np.unique(np.concatenate([here, there]), axis=0), (p.x_m, p.y_m))
         self.penalised.append((view.x_m, view.y_m, c.penalty_radius_m, t_s + c.penalty_s))
@@ -351,14 +350,15 @@ class NbvExplorer:
     def _escaping(self, obs: Observation, grid: OccupancyGrid, t_s: float) -> Twist | None:
         c = self.cfg
         assert self.escape is not None
-        move, val = escape_move(self.escape, obs.pose, t_s, c.escape_m)
-        if move == "over":
+        step = escape_move(self.escape, obs.pose, t_s, c.escape_m)
+        if step.move == "over":
             self.escape, self.next_plan_s = None, t_s
             return None
-        if move == "turn":
-            return Twist(0.0, c.turn_radps * val)
+        if step.move == "turn":
+            return Twist(0.0, c.turn_radps * step.way)
+        err = step.err_rad
         return self.guard.steer(
-            obs, grid, self.contacts.array(), Twist(c.slow_mps, 1.5 * val), 0.5, c.turn_radps, val
+            obs, grid, self.contacts.array(), Twist(c.slow_mps, 1.5 * err), 0.5, c.turn_radps, err
         )
 
     def _bumped(self, t_s: float) -> None:

@@ -129,16 +129,26 @@ def plan_escape(
     return Escape(yaw, pose.x_m, pose.y_m, until_s + extra_s, sign)
 
 
-def escape_move(
-    esc: Escape, pose: Pose2D, t_s: float, out_m: float
-) -> tuple[Literal["over", "turn", "drive"], float]:
-    """("over", 0) once the time is up or the robot is `out_m` from the start; ("turn", ±1,
-    the way) while it still faces more than 0.2 rad off; else ("drive", the heading error)."""
+@dataclass(frozen=True, slots=True)
+class EscapeStep:
+    """One tick of an escape: `move` "over", "turn" (on the spot, the way `way`: ±1) or
+    "drive" (out, steering by `err_rad`, the heading error); `err_rad` is always the heading
+    error to the escape's yaw (0 when over)."""
+
+    move: Literal["over", "turn", "drive"]
+    way: float
+    err_rad: float
+
+
+def escape_move(esc: Escape, pose: Pose2D, t_s: float, out_m: float) -> EscapeStep:
+    """The step: "over" once the time is up or the robot is `out_m` from the start; "turn"
+    while it still faces more than 0.2 rad off (the planned way, else the shorter); else
+    "drive"."""
     if t_s >= esc.until_s or math.hypot(pose.x_m - esc.x_m, pose.y_m - esc.y_m) >= out_m:
-        return "over", 0.0
+        return EscapeStep("over", 0.0, 0.0)
     err = wrap_angle(esc.yaw_rad - pose.yaw_rad)
     way = esc.sign if esc.sign != 0.0 else math.copysign(1.0, err)
     left = (way * err) % (2.0 * math.pi)  # still to turn that way, [0, 2π)
     if 0.2 < left < 2.0 * math.pi - 0.2:
-        return "turn", way
-    return "drive", err
+        return EscapeStep("turn", way, err)
+    return EscapeStep("drive", way, err)

@@ -226,10 +226,9 @@ class ArcGuard:
         planner's least centre clearance (to occupied cell centres) along the route ahead: a
         squeeze the planner chose (a gap 0.42 m wide) is allowed that near, less a cell's
         half-diagonal and 1 cm, never nearer than `RETURN_FLOOR_M` from the robot's edge to a
-        return. Unseen unknown
-        cells (`unseen_edge_m`) take no such allowance; when only they refuse every arc,
-        `look_rad` is set and the turn is toward the nearest not looked at lately, while it
-        lies outside the view."""
+        return. Unseen unknown cells (`unseen_edge_m`) take no such allowance; when only they
+        refuse every arc, `look_rad` is set and the turn is toward the nearest not looked at
+        lately, while it lies outside the view."""
         v, w = twist.linear_x, twist.angular_z
         if v <= 0.0:
             return twist

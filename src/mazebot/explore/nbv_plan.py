@@ -151,28 +151,34 @@ class ViewPlan:
         t = float(self.travel_s[rc])
         return View(x_m, y_m, gain, t, gain * math.exp(-p.decay_per_s * (t + p.look_s)))
 
-    def gain_cells(self, pose: Pose2D, p: PlanParams) -> np.ndarray:
-        """World centres (n, 2) of the unknown cells counted as gain from a pose."""
+    def rays_from(self, pose: Pose2D, p: PlanParams) -> tuple[np.ndarray, np.ndarray]:
+        """One cast from a pose: the unknown cells in sight along each of `p.rays` directions
+        (world angles k·2π/rays), and the world centres (n, 2) of those cells (each once)."""
         rc = self._rc(pose.x_m, pose.y_m)
         if rc is None:
-            return np.zeros((0, 2))
-        _, seen = ray_cast(self.state, self.dud_bits, rc[0], rc[1], p.rays, *_steps(p, self.res_m))
+            return np.zeros(p.rays), np.zeros((0, 2))
+        gains, seen = ray_cast(
+            self.state, self.dud_bits, rc[0], rc[1], p.rays, *ray_steps(p, self.res_m)
+        )
         rr, cc = np.nonzero(seen)
-        return np.column_stack([
+        return gains, np.column_stack([
             self.origin_x_m + (self.col0 + cc + 0.5) * self.res_m,
             self.origin_y_m + (self.row0 + rr + 0.5) * self.res_m,
         ])  # fmt: skip
 
+    def gain_cells(self, pose: Pose2D, p: PlanParams) -> np.ndarray:
+        """World centres (n, 2) of the unknown cells counted as gain from a pose."""
+        return self.rays_from(pose, p)[1]
+
     def ray_gains(self, pose: Pose2D, p: PlanParams) -> np.ndarray:
         """Unknown cells in sight along each of `p.rays` directions from a pose (world angles
         k·2π/rays)."""
-        rc = self._rc(pose.x_m, pose.y_m)
-        if rc is None:
-            return np.zeros(p.rays)
-        return ray_cast(self.state, self.dud_bits, rc[0], rc[1], p.rays, *_steps(p, self.res_m))[0]
+        return self.rays_from(pose, p)[0]
 
 
-def _steps(p: PlanParams, res_m: float) -> tuple[int, int, float]:
+def ray_steps(p: PlanParams, res_m: float) -> tuple[int, int, float]:
+    """The gain rays' (steps to the view range, steps inside the minimum range, step in
+    cells): half a cell per step."""
     step = 0.5 * res_m
     return int(p.view_range_m / step), int(p.min_range_m / step), step / res_m
 
@@ -286,7 +292,7 @@ def plan_views(
     # C order always (argwhere's is F, one candidate's is both): one compiled signature
     cells = np.ascontiguousarray(cand, dtype=np.int64)
     if len(cand):
-        n_steps, min_steps, step = _steps(p, res)
+        n_steps, min_steps, step = ray_steps(p, res)
         gains = view_gains(state, dud_bits, cells, p.rays, n_steps, min_steps, step)
         t = travel[cand[:, 0], cand[:, 1]]
         score = gains * np.exp(-p.decay_per_s * (t + p.look_s))
