@@ -10,7 +10,7 @@ import pytest
 from mazebot.config import MazebotConfig
 from mazebot.explore.nbv_looks import SECTORS, LookLedger
 from mazebot.explore.nbv_motion import sweep_angle
-from mazebot.explore.nbv_plan import PlanParams, plan_views
+from mazebot.explore.nbv_plan import PlanParams, View, plan_views
 from mazebot.mapping.grid import OccupancyGrid
 from mazebot.msgs import Observation, Odometry, Pose2D
 from mazebot.plugins import make_strategy
@@ -290,3 +290,53 @@ def test_a_look_short_of_its_view_promises_the_views_cells_so_it_is_not_chosen_f
     after = plan_views(g, Pose2D(0.0, 0.0, 0.0), s.params, dud=s.looks.dud)
     held = after.view_at(view.x_m, view.y_m, s.params)
     assert held is not None and held.gain < s.cfg.min_gain_cells  # not worth going to
+
+
+def test_top_speed_needs_only_the_route_just_ahead_in_the_fast_zone() -> None:
+    """The top speed is asked for where the robot and the next `fast_ahead_m` (0.15 m) of
+    route lie in the fast zone; a wall end 0.40 m beside the route 0.75 m ahead is the
+    governor's to brake for (with 0.5 m of route checked, as before, it drove 0.1 m/s here:
+    random 3 drove a third of the route the rule allowed fast that slowly)."""
+    s = make_strategy("nbv", MazebotConfig(), np.random.default_rng(0))
+    d = np.zeros((100, 100), np.int8)  # known free, 5 m square, centre (0, 0)
+    d[0, :] = d[-1, :] = d[:, 0] = d[:, -1] = 100
+    d[58:70, 65] = 100  # x = 0.75 m, y = 0.40-1.0 m: a wall end beside the route ahead
+    g = OccupancyGrid(0.05, -2.5, -2.5, d)
+    pose = Pose2D(0.025, 0.025, 0.0)
+    plan = plan_views(g, pose, s.params)
+    assert plan.clearance_at(0.525, 0.025) < s.cfg.fast_m <= plan.clearance_at(0.225, 0.025)
+    s.mode, s.plan = "go", plan
+    s.goal = View(1.525, 0.025, 100, 10.0, 50.0)
+    s.path = [(0.025 + 0.05 * i, 0.025) for i in range(31)]
+    s.best_dist_m, s.progress_t_s = 10.0, 9.0
+    obs = Observation(10.0, Odometry(10.0, pose), None, False, (False,) * 3, pose)
+    twist = s._follow(obs, g, 10.0)
+    assert twist.linear_x == pytest.approx(s.cfg.fast_mps)
+    slow = make_strategy("nbv", MazebotConfig.model_validate(
+        {"strategies": {"nbv": {"fast_ahead_m": 0.5}}}), np.random.default_rng(0))  # fmt: skip
+    slow.mode, slow.plan, slow.goal, slow.path = "go", plan, s.goal, s.path
+    slow.best_dist_m, slow.progress_t_s = 10.0, 9.0
+    assert slow._follow(obs, g, 10.0).linear_x == pytest.approx(slow.cfg.slow_mps)
+
+
+def test_near_walls_a_moderate_heading_error_is_steered_out_while_rolling() -> None:
+    """In a 0.6 m corridor (a squeeze: under `comfort_m`) a heading error of 0.5 rad is
+    steered out while driving; above `tight_turn_rad` (0.6) it turns on the spot. At 0.35
+    rad, as before, every such bend stopped the robot to turn (random 5: 61 turns on the spot
+    while following routes, 48 of them under 30°, 0.8 s each)."""
+    g = room(12)
+    pose = Pose2D(0.0, 0.0, -0.5)
+    obs = Observation(10.0, Odometry(10.0, pose), None, False, (False,) * 3, pose)
+    path = [(0.05 * i, 0.0) for i in range(29)]
+    outs = []
+    for turn_rad in (None, 0.35):
+        over = {} if turn_rad is None else {"tight_turn_rad": turn_rad}
+        cfg = MazebotConfig.model_validate({"strategies": {"nbv": over}})
+        s = make_strategy("nbv", cfg, np.random.default_rng(0))
+        plan = plan_views(g, pose, s.params)
+        assert plan.obstacle_clearance_at(0.0, 0.0) < s.cfg.comfort_m
+        s.mode, s.plan, s.goal, s.path = "go", plan, View(1.4, 0.0, 100, 14.0, 50.0), path
+        s.best_dist_m, s.progress_t_s = 14.0, 9.0
+        outs.append(s._follow(obs, g, 10.0))
+    assert outs[0].linear_x > 0.05 and outs[0].angular_z > 0.5
+    assert outs[1].linear_x == 0.0 and outs[1].angular_z > 0

@@ -128,6 +128,12 @@ class NbvConfig(BaseModel):
     fast_unknown_m: float = Field(
         0.49, gt=0, description="centre clearance from unknown cells for the top speed, m"
     )
+    fast_ahead_m: float = Field(
+        0.15,
+        ge=0,
+        description="route ahead that must lie in the fast zone for the top speed, m (what "
+        "comes nearer is the governor's: it brakes along the arc it drives)",
+    )
     comfort_m: float = Field(0.42, gt=0, description="routes prefer this centre clearance, m")
     comfort_penalty: float = Field(1.5, ge=0, description="extra cost fraction at the lethal edge")
     view_range_m: float = Field(4.0, gt=0, description="range counted for information gain, m")
@@ -150,7 +156,7 @@ class NbvConfig(BaseModel):
     )
     lookahead_m: float = Field(0.35, gt=0, description="pure-pursuit lookahead, m")
     tight_turn_rad: float = Field(
-        0.35, gt=0, description="near obstacles: heading error above which it turns on the spot"
+        0.6, gt=0, description="near obstacles: heading error above which it turns on the spot"
     )
     contact_memory_s: float = Field(
         60.0, gt=0, description="a bump's contact points are planned round this long, s"

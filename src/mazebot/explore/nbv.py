@@ -291,8 +291,9 @@ class NbvExplorer:
         err = wrap_angle(math.atan2(ty - p.y_m, tx - p.x_m) - p.yaw_rad)
         if abs(err) > (c.tight_turn_rad if tight else 0.6):
             return Twist(0.0, math.copysign(c.turn_radps, err))
-        # top speed only where the robot and the next 0.5 m of route are in the fast zone
-        seg = pts[k : k + int(0.5 / plan.res_m) + 1]
+        # top speed only where the robot and the next `fast_ahead_m` of route are in the fast
+        # zone (0.5 m held it slow over a third of the route the rule allowed fast: random 3)
+        seg = pts[k : k + int(c.fast_ahead_m / plan.res_m) + 1]
         fast = plan.clearance_at(p.x_m, p.y_m) >= c.fast_m - 0.03 and all(
             plan.clearance_at(x, y) >= c.fast_m for x, y in seg
         )
