@@ -7,9 +7,9 @@ from every known obstacle, remembered bump and unknown cell) and keeps routes in
 passages. It
 
 - starts with a full look around (the Kinect sees 60°);
-- follows the route with pure pursuit, asking for the top speed only where the route ahead and
-  the robot's own cell are fast, the near-obstacle speed elsewhere (the safety governor has the
-  last word); turns in place when the route lies more than `0.6 rad` off the heading;
+- follows the route with pure pursuit, at the top speed only where its cell and the next
+  `fast_ahead_m` of route are fast (the governor brakes for the rest); turns in place when the
+  route lies more than `tight_turn_rad` (near walls) or 0.6 rad (in the open) off the heading;
 - on arrival sweeps only the arc of directions in which unknown cells are in sight, turning the
   shorter way (fast in-place turns at `look_radps`);
 - keeps its goal (scored afresh each plan, even when it left the best 40) unless another scores
@@ -291,8 +291,7 @@ class NbvExplorer:
         err = wrap_angle(math.atan2(ty - p.y_m, tx - p.x_m) - p.yaw_rad)
         if abs(err) > (c.tight_turn_rad if tight else 0.6):
             return Twist(0.0, math.copysign(c.turn_radps, err))
-        # top speed only where the robot and the next `fast_ahead_m` of route are in the fast
-        # zone (0.5 m held it slow over a third of the route the rule allowed fast: random 3)
+        # top speed only where the robot and the next `fast_ahead_m` of route are fast
         seg = pts[k : k + int(c.fast_ahead_m / plan.res_m) + 1]
         fast = plan.clearance_at(p.x_m, p.y_m) >= c.fast_m - 0.03 and all(
             plan.clearance_at(x, y) >= c.fast_m for x, y in seg
