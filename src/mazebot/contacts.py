@@ -47,6 +47,7 @@ SEEN_THROUGH_M = 0.3  # a return this far beyond a contact point: nothing is the
 PRESSED = 1  # a bumper closed (the governor's contacts)
 SHOWN = 2  # the strategy was shown the press (the strategies' contacts)
 SEEN_THROUGH = 4  # a flag: a later scan saw past the point (kept only for who asks for it)
+TOUCHED = 8  # a flag: a bumper really closed there (kept when retention drops PRESSED)
 _KINDS = PRESSED | SHOWN
 
 Bumpers = tuple[bool, bool, bool]
@@ -82,7 +83,7 @@ class ContactLayer:
         self._mxy = np.zeros((0, 2))  # map frame, at the tick of contact
         self._t = np.zeros(0)
         self._kind = np.zeros(0, dtype=np.uint8)
-        self._cache: dict[tuple[int, bool], tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._cache: dict[tuple[int, bool], tuple[np.ndarray, ...]] = {}
         self.version = 0  # stepped on every change (callers may cache what they derive)
         self._folded_t_s = -math.inf
 
@@ -137,7 +138,7 @@ class ContactLayer:
             one = tuple(i == k for i in range(3))
             xy += contact_points(pose, one, self.radius_m)  # type: ignore[arg-type]
             mxy += contact_points(mp, one, self.radius_m)  # type: ignore[arg-type]
-            kind += [PRESSED * bumpers[k] | SHOWN * sh[k]] * CONTACT_SAMPLES
+            kind += [(PRESSED | TOUCHED) * bumpers[k] | SHOWN * sh[k]] * CONTACT_SAMPLES
         self._xy = np.concatenate([self._xy, np.asarray(xy, dtype=np.float64).reshape(-1, 2)])
         self._mxy = np.concatenate([self._mxy, np.asarray(mxy, dtype=np.float64).reshape(-1, 2)])
         self._t = np.concatenate([self._t, np.full(len(xy), t_s)])
@@ -161,7 +162,7 @@ class ContactLayer:
             m = (self._kind & kind) > 0
             if not seen_through:
                 m &= (self._kind & SEEN_THROUGH) == 0
-            self._cache[key] = (self._xy[m], self._mxy[m], self._t[m])
+            self._cache[key] = (self._xy[m], self._mxy[m], self._t[m], self._kind[m])
         return self._cache[key]
 
     def points(self, kind: int = PRESSED) -> tuple[tuple[float, float], ...]:
@@ -180,6 +181,12 @@ class ContactLayer:
     def times(self, kind: int = PRESSED, seen_through: bool = False) -> np.ndarray:
         """When each contact point of `kind` was remembered, s (as `array`'s rows)."""
         return self._of(kind, seen_through)[2]
+
+    def touched(self, kind: int = SHOWN, seen_through: bool = False) -> np.ndarray:
+        """Whether a bumper really closed at each contact point of `kind` (as `array`'s rows):
+        False for a press only shown to the strategy (the governor's `blocked` rule stopped
+        the robot short of it)."""
+        return (self._of(kind, seen_through)[3] & TOUCHED) > 0
 
     def new_map(self) -> None:
         """The map was replaced: the map-frame copies are meaningless. The strategies' points

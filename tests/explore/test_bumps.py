@@ -64,3 +64,27 @@ def test_outside_a_brain_the_view_folds_the_bumpers_itself() -> None:
     view.observe(_obs(6.0), 6.0)
     assert len(view) == 0  # older than its max age
     assert np.all(view.array().shape == (0, 2))
+
+
+def test_a_press_only_shown_counts_for_its_own_shorter_age() -> None:
+    """The governor's `blocked` rule shows a press where nothing was touched: `nbv` plans round
+    it for `blocked_memory_s` (15 s), a real contact for `contact_memory_s` (60 s). Held 60 s,
+    a refusal at a spiral's gap kept the way in shut while the robot drove across the maze
+    and back (spiral 29, held out: coverage 0.53 for 107 s). Even after retention drops the
+    governor's copy of a real press, the point still counts as touched."""
+    mem = _Memory()
+    view = BumpView(R, max_age_s=60.0, shown_max_age_s=15.0)
+    view.use_memory(mem)  # type: ignore[arg-type]
+    view.observe(_obs(0.0), 0.0)
+    mem.contacts.add(Pose2D(), (False,) * 3, 1.0, Pose2D(1.0, 0.0, 0.0), shown=PRESS)  # blocked
+    mem.contacts.add(Pose2D(), PRESS, 2.0, Pose2D(2.0, 0.0, 0.0))  # a real press
+    assert list(mem.contacts.touched()) == [False] * 3 + [True] * 3
+    view.observe(_obs(10.0), 10.0)
+    assert len(view) == 6
+    view.observe(_obs(20.0), 20.0)
+    assert len(view) == 3 and np.all(view.array()[:, 0] > 1.5)  # only the real one is left
+    same = BumpView(R, max_age_s=60.0)  # no shorter age: as before, both
+    same.use_memory(mem)  # type: ignore[arg-type]
+    same.observe(_obs(0.0), 0.0)
+    same.observe(_obs(20.0), 20.0)
+    assert len(same) == 6

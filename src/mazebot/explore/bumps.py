@@ -4,7 +4,8 @@
 list of their own: each holds a `BumpView`, which queries the contact layer that the Brain's
 governor keeps (handed over with `use_memory`), in the map frame the strategies plan in, with
 the strategy's own parameters — the max age (`nbv` 60 s, `wall` 120 s, `explore_lite` for
-good), the max points (`wall` 50), whether a contact a later scan saw past still counts
+good; `nbv` 15 s for a press it was only shown, where the governor's `blocked` rule stopped the
+robot short of a contact), the max points (`wall` 50), whether a contact a later scan saw past still counts
 (`explore_lite` no, `nbv` and `wall` yes) and what the strategy chose to forget (`forget`: `nbv` drops
 its contacts when nothing is left to see but behind them; a `reset`, as the Brain's restart
 after a re-localisation or a new map, forgets the contacts felt before). Stepped outside a
@@ -29,11 +30,15 @@ class BumpView:
         max_age_s: float = math.inf,
         max_points: int = 200,
         seen_through: bool = True,
+        shown_max_age_s: float | None = None,
     ) -> None:
-        """`seen_through`: whether contacts a later scan saw past still count."""
+        """`seen_through`: whether contacts a later scan saw past still count.
+        `shown_max_age_s`: the max age of contacts that were only shown (the governor's
+        `blocked` stand-in: nothing was touched), None: `max_age_s` as for the rest."""
         self.radius_m = radius_m
         self.seen_through = seen_through
         self.max_age_s = max_age_s
+        self.shown_max_age_s = max_age_s if shown_max_age_s is None else shown_max_age_s
         self.max_points = max_points
         self.layer = ContactLayer(radius_m)
         self.owns_layer = True  # until `use_memory`: then the Brain's governor fills it
@@ -74,7 +79,9 @@ class BumpView:
         key = (self.layer.version, self.t_s, -math.inf if self.since_s is None else self.since_s)
         if key != self._key:
             t = self.layer.times(SHOWN, self.seen_through)
-            keep = np.flatnonzero((t >= key[2]) & (self.t_s - t < self.max_age_s))
+            touched = self.layer.touched(SHOWN, self.seen_through)
+            age = np.where(touched, self.max_age_s, self.shown_max_age_s)
+            keep = np.flatnonzero((t >= key[2]) & (self.t_s - t < age))
             self._pts = self.layer.map_array(SHOWN, self.seen_through)[keep[-self.max_points :]]
             self._key = key
         return self._pts

@@ -161,6 +161,12 @@ class NbvConfig(BaseModel):
     contact_memory_s: float = Field(
         60.0, gt=0, description="a bump's contact points are planned round this long, s"
     )
+    blocked_memory_s: float = Field(
+        15.0,
+        gt=0,
+        description="… a press only shown (the governor's `blocked`: nothing touched) this "
+        "long, s (a gap it refused once is tried again soon; twice: `refusal_hold_s`)",
+    )
     guard_memory_s: float = Field(
         20.0, ge=0, description="scan returns kept for steering clear beside the view, s"
     )

@@ -72,12 +72,11 @@ class NbvExplorer:
     ) -> None:
         """`pass_m`: the map's one passability (`safety.map_pass_m`: the governor refuses
         motion nearer to an occupied cell's centre): cells nearer are never planned through."""
-        self.cfg = config
+        self.cfg = c = config
         self.lethal_m = pass_m
         self.laser = laser
-        # bumps remembered as obstacles (the one memory's bump layer), for a while: a contact
-        # in a narrow gap must not close the way in for good
-        self.contacts = BumpView(robot.radius_m, config.contact_memory_s)
+        # bumps as obstacles for a while: a gap must not close for good, nor long for a refusal
+        self.contacts = BumpView(robot.radius_m, c.contact_memory_s, 200, True, c.blocked_memory_s)
         self.looks = LookLedger(config.dud_looks, config.dud_reveal_frac)
         self.refusals = RefusalLedger(
             robot.radius_m, config.refusal_same_m, config.refusal_apart_s,
