@@ -5,8 +5,8 @@ list of their own: each holds a `BumpView`, which queries the contact layer that
 governor keeps (handed over with `use_memory`), in the map frame the strategies plan in, with
 the strategy's own parameters — the max age (`nbv` 60 s, `wall` 120 s, `explore_lite` for
 good; `nbv` 15 s for a press it was only shown, where the governor's `blocked` rule stopped the
-robot short of a contact), the max points (`wall` 50), whether a contact a later scan saw past still counts
-(`explore_lite` no, `nbv` and `wall` yes) and what the strategy chose to forget (`forget`: `nbv` drops
+robot short of a contact), the max points (`wall` 50), whether a contact a later scan saw past
+still counts (`explore_lite` no, `nbv` and `wall` yes) and what the strategy chose to forget (`forget`: `nbv` drops
 its contacts when nothing is left to see but behind them; a `reset`, as the Brain's restart
 after a re-localisation or a new map, forgets the contacts felt before). Stepped outside a
 Brain (no memory handed), the view keeps a layer of its own and folds the observed bumpers in
