@@ -77,11 +77,9 @@ def _one(job: tuple[str, str, str, float, str | None]) -> dict[str, Any]:
 
     world_id, strategy, mapper, time_s, config = job
     kind, seed = world_id.split(":")
-    cfg = load_config(Path(config)) if config else None
-    spec_kw: dict[str, Any] = {} if cfg is None else {"config": cfg}
-    world = kind_world(kind, int(seed))
-    spec = RunSpec(world, strategy=strategy, mapper=mapper, seed=int(seed), time_s=time_s,
-                   **spec_kw)  # fmt: skip
+    cfg = load_config(Path(config) if config else None)  # the built-in settings without one
+    world = kind_world(kind, int(seed), radius_m=cfg.robot.radius_m)
+    spec = RunSpec(world, cfg, strategy=strategy, mapper=mapper, seed=int(seed), time_s=time_s)
     tally = _Tally(spec.config.contest.near_distance_m, spec.config.sim.dt_s)
     r = run_episode(spec, sinks=[tally])
     return {

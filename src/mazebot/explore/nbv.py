@@ -76,7 +76,9 @@ class NbvExplorer:
         self.lethal_m = pass_m
         self.laser = laser
         # bumps as obstacles for a while: a gap must not close for good, nor long for a refusal
-        self.contacts = BumpView(robot.radius_m, c.contact_memory_s, 200, True, c.blocked_memory_s)
+        self.contacts = BumpView(
+            robot.radius_m, c.contact_memory_s, shown_max_age_s=c.blocked_memory_s
+        )
         self.looks = LookLedger(config.dud_looks, config.dud_reveal_frac)
         self.refusals = RefusalLedger(
             robot.radius_m, config.refusal_same_m, config.refusal_apart_s,
